@@ -46,10 +46,16 @@ def main():
     ap.add_argument("--out", default=os.path.join(SRC, "results", "bench", "dem_throughput.csv"))
     ap.add_argument("--repeat", type=int, default=3,
                     help="runs of each case, interleaved; the fastest counts (a shared machine)")
+    ap.add_argument("--omp-wait-policy", choices=["default", "active", "passive"], default="default",
+                    help="OMP_WAIT_POLICY of the cocoa-dem runs: the library's default (spin, "
+                         "then sleep; as Open MPI's busy polling for LAMMPS), or forced")
     args = ap.parse_args()
     prm = os.path.join(SRC, "prm", "dem", "box_P1ms.prm")
     dem = os.path.join(args.bin, "cocoa-dem")
-    env = dict(os.environ, OMP_WAIT_POLICY="passive")
+    env = dict(os.environ)
+    env.pop("OMP_WAIT_POLICY", None)
+    if args.omp_wait_policy != "default":
+        env["OMP_WAIT_POLICY"] = args.omp_wait_policy
     packing = os.path.join(args.packing_run, "packing.h5")
     if not os.path.exists(packing):
         subprocess.run([dem, prm, "--set", f"Output directory={args.packing_run}",

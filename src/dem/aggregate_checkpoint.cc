@@ -7,26 +7,6 @@
 
 namespace cocoa::dem
 {
-  namespace
-  {
-    std::vector<double>
-    flat(const std::vector<Vec3> &a)
-    {
-      std::vector<double> d(3 * a.size());
-      for (std::size_t i = 0; i < a.size(); ++i)
-        d[3 * i] = a[i].x, d[3 * i + 1] = a[i].y, d[3 * i + 2] = a[i].z;
-      return d;
-    }
-    std::vector<Vec3>
-    unflat(const std::vector<double> &a)
-    {
-      std::vector<Vec3> v(a.size() / 3);
-      for (std::size_t i = 0; i < v.size(); ++i)
-        v[i] = {a[3 * i], a[3 * i + 1], a[3 * i + 2]};
-      return v;
-    }
-  } // namespace
-
   void
   write_aggregate_checkpoint(const std::string &path, const std::string &run_hash,
                              const Simulation &sim, const AggregateState &s)
@@ -52,10 +32,10 @@ namespace cocoa::dem
           id[i] = p.id[i], st[i] = double(static_cast<int>(p.state[i])), co[i] = p.contacts[i];
         }
       h5.write("xr", xr, {n, 4}, "m");
-      h5.write("v", flat(p.v), {n, 3}, "m/s");
-      h5.write("w", flat(p.w), {n, 3}, "1/s");
-      h5.write("f", flat(p.f), {n, 3}, "N");
-      h5.write("t", flat(p.t), {n, 3}, "N m");
+      h5.write("v", flatten(p.v), {n, 3}, "m/s");
+      h5.write("w", flatten(p.w), {n, 3}, "1/s");
+      h5.write("f", flatten(p.f), {n, 3}, "N");
+      h5.write("t", flatten(p.t), {n, 3}, "N m");
       h5.write("mass", p.mass, "kg");
       h5.write("id", id, "-");
       h5.write("state", st, "-");
@@ -64,7 +44,7 @@ namespace cocoa::dem
       std::vector<Vec3>          springs;
       const_cast<Simulation &>(sim).neighbours().springs_by_id(p, ids, springs);
       h5.write("springs/ids", std::vector<double>(ids.begin(), ids.end()), {springs.size(), 2}, "-");
-      h5.write("springs/spring", flat(springs), {springs.size(), 3}, "m");
+      h5.write("springs/spring", flatten(springs), {springs.size(), 3}, "m");
       h5.write("p0", {s.p0.x, s.p0.y, s.p0.z}, "kg m/s");
       h5.write("receivers/times", s.receiver_times, "s");
       h5.write("receivers/u", s.u, "m");
@@ -117,13 +97,13 @@ namespace cocoa::dem
         p.state[i]       = static_cast<GrainState>(static_cast<int>(st.data[i]));
         p.contacts[i]    = static_cast<std::uint16_t>(co.data[i]);
       }
-    p.v = unflat(h5.read("v", 2).data);
-    p.w = unflat(h5.read("w", 2).data);
-    p.f = unflat(h5.read("f", 2).data);
-    p.t = unflat(h5.read("t", 2).data);
+    p.v = unflatten(h5.read("v", 2).data);
+    p.w = unflatten(h5.read("w", 2).data);
+    p.f = unflatten(h5.read("f", 2).data);
+    p.t = unflatten(h5.read("t", 2).data);
     for (double v : h5.read("springs/ids").data)
       s.spring_ids.push_back(static_cast<std::uint32_t>(v));
-    s.springs = unflat(h5.read("springs/spring").data);
+    s.springs = unflatten(h5.read("springs/spring").data);
     const Array p0 = h5.read("p0", 1);
     s.p0           = {p0.data[0], p0.data[1], p0.data[2]};
     s.receiver_times = h5.read("receivers/times").data;

@@ -9,22 +9,6 @@ namespace cocoa::dem
 {
   namespace
   {
-    std::vector<double>
-    flat(const std::vector<Vec3> &a)
-    {
-      std::vector<double> d(3 * a.size());
-      for (std::size_t i = 0; i < a.size(); ++i)
-        d[3 * i] = a[i].x, d[3 * i + 1] = a[i].y, d[3 * i + 2] = a[i].z;
-      return d;
-    }
-    std::vector<Vec3>
-    unflat(const Array &a)
-    {
-      std::vector<Vec3> v(a.data.size() / 3);
-      for (std::size_t i = 0; i < v.size(); ++i)
-        v[i] = {a.data[3 * i], a.data[3 * i + 1], a.data[3 * i + 2]};
-      return v;
-    }
     template <class T>
     std::vector<double>
     as_double(const std::vector<T> &a)
@@ -62,11 +46,11 @@ namespace cocoa::dem
             tk[7 * i + c] = t7[c];
         }
       h5.write("xr", xr, {n, 4}, "m");
-      h5.write("v", flat(p.v), {n, 3}, "m/s");
-      h5.write("w", flat(p.w), {n, 3}, "1/s");
-      h5.write("f", flat(p.f), {n, 3}, "N");
-      h5.write("t", flat(p.t), {n, 3}, "N m");
-      h5.write("anchor", flat(p.anchor), {n, 3}, "m");
+      h5.write("v", flatten(p.v), {n, 3}, "m/s");
+      h5.write("w", flatten(p.w), {n, 3}, "1/s");
+      h5.write("f", flatten(p.f), {n, 3}, "N");
+      h5.write("t", flatten(p.t), {n, 3}, "N m");
+      h5.write("anchor", flatten(p.anchor), {n, 3}, "m");
       h5.write("takeoff", tk, {n, 7}, "s, m, m/s");
       h5.write("id", as_double(p.id), "-");
       std::vector<int> st(n), la(n), co(n);
@@ -75,12 +59,12 @@ namespace cocoa::dem
       h5.write("state", as_double(st), "-");
       h5.write("launched", as_double(la), "-");
       h5.write("contacts", as_double(co), "-");
-      h5.write("wall_history", flat(p.wall_history), {n, p.n_walls, 3}, "m");
+      h5.write("wall_history", flatten(p.wall_history), {n, p.n_walls, 3}, "m");
       std::vector<std::uint32_t> ids;
       std::vector<Vec3>          springs;
       const_cast<Simulation &>(sim).neighbours().springs_by_id(p, ids, springs);
       h5.write("springs/ids", as_double(ids), {springs.size(), 2}, "-");
-      h5.write("springs/spring", flat(springs), {springs.size(), 3}, "m");
+      h5.write("springs/spring", flatten(springs), {springs.size(), 3}, "m");
       std::vector<double> rows;
       for (const auto &r : q.rows)
         rows.insert(rows.end(), r.begin(), r.end());
@@ -120,12 +104,12 @@ namespace cocoa::dem
     for (std::size_t i = 0; i < n; ++i)
       p.add({xr.data[4 * i], xr.data[4 * i + 1], xr.data[4 * i + 2]},
             xr.data[4 * i + 3], density);
-    p.v      = unflat(h5.read("v", 2));
-    p.w      = unflat(h5.read("w", 2));
-    p.f      = unflat(h5.read("f", 2));
-    p.t      = unflat(h5.read("t", 2));
-    p.anchor = unflat(h5.read("anchor", 2));
-    p.wall_history = unflat(wh);
+    p.v      = unflatten(h5.read("v", 2).data);
+    p.w      = unflatten(h5.read("w", 2).data);
+    p.f      = unflatten(h5.read("f", 2).data);
+    p.t      = unflatten(h5.read("t", 2).data);
+    p.anchor = unflatten(h5.read("anchor", 2).data);
+    p.wall_history = unflatten(wh.data);
     const Array tk = h5.read("takeoff", 2), id = h5.read("id", 1),
                 st = h5.read("state", 1), la = h5.read("launched", 1),
                 co = h5.read("contacts", 1);
@@ -141,7 +125,7 @@ namespace cocoa::dem
     const Array sid = h5.read("springs/ids");
     for (double v : sid.data)
       s.spring_ids.push_back(static_cast<std::uint32_t>(v));
-    s.springs      = unflat(h5.read("springs/spring"));
+    s.springs      = unflatten(h5.read("springs/spring").data);
     const Array qr = h5.read("quantiles");
     for (std::size_t k = 0; k + 5 < qr.data.size(); k += 6)
       s.quantiles.rows.push_back({{qr.data[k], qr.data[k + 1], qr.data[k + 2],

@@ -8,10 +8,14 @@
 // |F_t| > mu F_n the force is cut to mu F_n and the spring set to match
 // (Coulomb sliding). Normal forces never attract (F_n >= 0).
 //
-// Determinism: each pair (i, j > i) is computed once; grains in z-layer k
-// of cells only touch layers k and k + 1, so even layers run in parallel,
-// then odd layers. Every grain receives its contributions in an order that
-// does not depend on the number of threads.
+// Determinism: each pair (i, j > i) is computed once, in the conflict-free
+// work units of the neighbour list (four colours, one after the other; the
+// units of a colour touch disjoint grains). Every grain receives its
+// contributions in an order that does not depend on the number of threads.
+//
+// Threads: add_pair_forces() is a worksharing construct: call it from every
+// thread of a parallel region (it ends with a barrier), or outside one (then
+// one thread does all the work). compute() opens its own region.
 #pragma once
 
 #include "dem/contact_settings.h"
@@ -48,7 +52,8 @@ namespace cocoa::dem
     compute(Particles &p, NeighbourList &nl, const Domain &d,
             const Wall *walls, double dt) const;
 
-    /// The pair contacts only, added to the forces already there.
+    /// The pair contacts only, added to the forces already there. Called by
+    /// all threads of the enclosing parallel region, or outside any.
     void
     add_pair_forces(Particles &p, NeighbourList &nl, const Domain &d,
                     double dt) const;
@@ -254,15 +259,16 @@ namespace cocoa::dem
   ForceField<Law>::add_pair_forces(Particles &p, NeighbourList &nl,
                                    const Domain &d, double dt) const
   {
-    const long n_layers = static_cast<long>(nl.layer_begin.size()) - 1;
-    auto       run      = [&](auto rot, auto periodic, auto rolling) {
-      for (long parity = 0; parity < 2; ++parity)
+    auto run = [&](auto rot, auto periodic, auto rolling) {
+      for (int c = 0; c < 4; ++c)
         {
-#pragma omp parallel for schedule(dynamic, 1)
-          for (long k = parity; k < n_layers; k += 2)
+          const long b = nl.colour_begin[c], e = nl.colour_begin[c + 1];
+          // The barrier at the end of each colour keeps the colours apart.
+#pragma omp for schedule(dynamic, 1)
+          for (long u = b; u < e; ++u)
             pairs<decltype(rot)::value, decltype(periodic)::value,
-                  decltype(rolling)::value>(p, nl, d, dt, nl.layer_begin[k],
-                                            nl.layer_begin[k + 1]);
+                  decltype(rolling)::value>(p, nl, d, dt, nl.units[u].first,
+                                            nl.units[u].second);
         }
     };
     using T = std::true_type;
@@ -288,20 +294,23 @@ namespace cocoa::dem
   {
     const long         n  = static_cast<long>(p.size());
     const unsigned int nw = d.n_walls();
-#pragma omp parallel for schedule(static)
-    for (long i = 0; i < n; ++i)
-      {
-        p.f[i]        = Vec3{};
-        p.t[i]        = Vec3{};
-        p.contacts[i] = 0;
-        if (p.state[i] == GrainState::free)
-          {
-            if (rotation)
-              wall_contact<true>(p, i, walls, nw, dt);
-            else
-              wall_contact<false>(p, i, walls, nw, dt);
-          }
-      }
-    add_pair_forces(p, nl, d, dt);
+#pragma omp parallel
+    {
+#pragma omp for schedule(static)
+      for (long i = 0; i < n; ++i)
+        {
+          p.f[i]        = Vec3{};
+          p.t[i]        = Vec3{};
+          p.contacts[i] = 0;
+          if (p.state[i] == GrainState::free)
+            {
+              if (rotation)
+                wall_contact<true>(p, i, walls, nw, dt);
+              else
+                wall_contact<false>(p, i, walls, nw, dt);
+            }
+        }
+      add_pair_forces(p, nl, d, dt);
+    }
   }
 } // namespace cocoa::dem

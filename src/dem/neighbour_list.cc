@@ -109,8 +109,11 @@ namespace cocoa::dem
     // 2. Wrap periodic positions and find the cell of every active grain.
     //    A box's grid spans its footprint; an open domain's grid spans the
     //    bounding box of the grains that are not ballistic.
-    double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
-    for (std::size_t i = 0; i < n; ++i)
+    double lo0 = 1e300, lo1 = 1e300, lo2 = 1e300, hi0 = -1e300, hi1 = -1e300, hi2 = -1e300;
+    const long nl = static_cast<long>(n);
+#pragma omp parallel for schedule(static) reduction(min : lo0, lo1, lo2) \
+  reduction(max : hi0, hi1, hi2)
+    for (long i = 0; i < nl; ++i)
       {
         auto &x = p.xr[i];
         if (d.periodic)
@@ -124,11 +127,12 @@ namespace cocoa::dem
           }
         if (p.state[i] != GrainState::ballistic)
           {
-            lo[0] = std::min(lo[0], x.x), hi[0] = std::max(hi[0], x.x);
-            lo[1] = std::min(lo[1], x.y), hi[1] = std::max(hi[1], x.y);
-            lo[2] = std::min(lo[2], x.z), hi[2] = std::max(hi[2], x.z);
+            lo0 = std::min(lo0, x.x), hi0 = std::max(hi0, x.x);
+            lo1 = std::min(lo1, x.y), hi1 = std::max(hi1, x.y);
+            lo2 = std::min(lo2, x.z), hi2 = std::max(hi2, x.z);
           }
       }
+    double lo[3] = {lo0, lo1, lo2}, hi[3] = {hi0, hi1, hi2};
     for (int k = 0; k < 3; ++k)
       if (lo[k] > hi[k])
         lo[k] = hi[k] = 0;
@@ -148,7 +152,8 @@ namespace cocoa::dem
     const std::size_t n_cells = static_cast<std::size_t>(nx) * ny * nz;
     std::vector<std::uint32_t> cell_of(n);
     auto clampi = [](int v, int hi) { return v < 0 ? 0 : (v >= hi ? hi - 1 : v); };
-    for (std::size_t i = 0; i < n; ++i)
+#pragma omp parallel for schedule(static)
+    for (long i = 0; i < nl; ++i)
       {
         if (p.state[i] == GrainState::ballistic)
           {
@@ -179,6 +184,31 @@ namespace cocoa::dem
     layer_begin.resize(nz + 1);
     for (int k = 0; k <= nz; ++k)
       layer_begin[k] = cell_start[static_cast<std::size_t>(k) * nx * ny];
+    // Work units: blocks of y-rows per layer, an even number of blocks when
+    // rows wrap around (so that blocks 0 and n_b - 1 differ in parity). Two
+    // rows per block suffice for the colouring; blocks of at least 8 rows
+    // keep the sweep through memory long (2-3 % faster on one thread than
+    // blocks of 2 rows, measured on the 22,000-grain box).
+    constexpr int rows = 8;
+    const int     n_b  = d.periodic ? (ny >= 2 * rows ? 2 * (ny / (2 * rows)) : 1) :
+                                      std::max(1, ny / rows);
+    units.clear();
+    for (int c = 0; c < 4; ++c)
+      {
+        colour_begin[c] = static_cast<std::uint32_t>(units.size());
+        for (int k = c / 2; k < nz; k += 2)
+          for (int b = c % 2; b < n_b; b += 2)
+            {
+              const std::size_t y_b = static_cast<std::size_t>(b) * ny / n_b,
+                                y_e = static_cast<std::size_t>(b + 1) * ny / n_b;
+              const std::size_t row = static_cast<std::size_t>(k) * ny;
+              const std::uint32_t first = cell_start[(row + y_b) * nx],
+                                  last  = cell_start[(row + y_e) * nx];
+              if (last > first)
+                units.emplace_back(first, last);
+            }
+      }
+    colour_begin[4] = static_cast<std::uint32_t>(units.size());
 
     // 4. The half list: pairs (i, j > i) closer than r_i + r_j + skin, except
     //    pairs of two glued grains (they never move relative to each other).
@@ -275,7 +305,8 @@ namespace cocoa::dem
     pend_spring.clear();
 
     x_at_build.resize(n);
-    for (std::size_t i = 0; i < n; ++i)
+#pragma omp parallel for schedule(static)
+    for (long i = 0; i < nl; ++i)
       x_at_build[i] = {p.xr[i].x, p.xr[i].y, p.xr[i].z};
     ++builds;
   }

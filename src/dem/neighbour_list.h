@@ -8,15 +8,22 @@
 // carried over from one list to the next by grain number.
 //
 // Because a pair (i, j > i) lies in the same z-layer of cells or in the next,
-// the force loop can run over even layers and then over odd layers in
-// parallel without write conflicts, in an order that does not depend on the
-// number of threads (`layer_begin`).
+// and in the same y-row of cells or an adjacent one, the force loop runs over
+// work units (`units`): z-layer k, y-rows [y_b, y_e) of at least two rows
+// (eight in practice).
+// A unit writes only to layers k, k + 1 and rows y_b - 1 .. y_e, so the units
+// of one of the four colours (parity of k, parity of the row block) touch
+// disjoint grains and run in parallel; the colours run one after the other.
+// The units depend on the grid only, never on the number of threads, so each
+// grain receives its contributions in the same order for any thread count.
 #pragma once
 
 #include "dem/domain.h"
 #include "dem/particles.h"
 
+#include <array>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace cocoa::dem
@@ -44,6 +51,10 @@ namespace cocoa::dem
     /// Grains of z-layer k of cells: [layer_begin[k], layer_begin[k+1]).
     /// Grains after layer_begin.back() are ballistic (not in the list).
     std::vector<std::uint32_t> layer_begin;
+    /// Conflict-free work units of the pair loop: grains [first, second).
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> units;
+    /// Units of colour c: units[colour_begin[c] .. colour_begin[c+1]), c < 4.
+    std::array<std::uint32_t, 5> colour_begin{};
 
     /// Bytes held by the list, its springs and the build reference.
     std::size_t
@@ -51,6 +62,7 @@ namespace cocoa::dem
     {
       return begin.capacity() * 4 + neighbour.capacity() * 4 +
              history.capacity() * sizeof(Vec3) + layer_begin.capacity() * 4 +
+             units.capacity() * 8 +
              x_at_build.capacity() * sizeof(Vec3);
     }
 

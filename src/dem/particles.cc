@@ -14,7 +14,9 @@ namespace cocoa::dem
       if (a.empty())
         return;
       std::vector<T> b(a.size());
-      for (std::size_t k = 0; k < perm.size(); ++k)
+      const long     n = static_cast<long>(perm.size());
+#pragma omp parallel for schedule(static)
+      for (long k = 0; k < n; ++k)
         for (std::size_t s = 0; s < stride; ++s)
           b[k * stride + s] = a[perm[k] * stride + s];
       a.swap(b);

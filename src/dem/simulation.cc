@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <cmath>
+#include <exception>
 
 namespace cocoa::dem
 {
@@ -160,94 +161,30 @@ namespace cocoa::dem
   }
 
   template <class FF>
-  void
-  Simulation::advance_with(const FF &ff, unsigned long n,
-                           const std::function<void(Simulation &)> &after_step)
+  __attribute__((noinline)) int
+  Simulation::drift_range(const FF &ff, long b, long e, double h, double vh, bool check)
   {
-    Particles &  p    = particles;
-    const long   np   = static_cast<long>(p.size());
-    const double dt   = settings.dt;
-    const double hdt  = 0.5 * dt;
-    const Vec3   g    = settings.gravity;
-    const double drag = settings.drag;
-    const bool   rot  = settings.contact.rotation;
+    Particles &        p    = particles;
+    const double       dt   = settings.dt;
+    const double       hdt  = 0.5 * dt;
+    const Vec3         g    = settings.gravity;
+    const double       drag = settings.drag;
+    const bool         rot  = settings.contact.rotation;
     const unsigned int nw   = settings.domain.n_walls();
     const double       lim2 = 0.25 * list.skin() * list.skin();
-    for (unsigned long k = 0; k < n; ++k)
+    const std::vector<Vec3> &ref = list.reference();
+    int                      moved = 0;
+    for (long i = b; i < e; ++i)
       {
-        ++step_;
-        const double t  = time();
-        const double h  = floor ? floor->displacement(t) : 0;
-        const double vh = floor ? floor->velocity(t) : 0;
-        update_walls(t);
-        const std::vector<Vec3> &ref   = list.reference();
-        const bool               check = ref.size() == p.size();
-        int                      moved = !check;
-        // One pass: half kick, drift (glued grains follow the floor), reset
-        // the forces, wall contacts at the new positions, skin check.
-#pragma omp parallel for schedule(static) reduction(| : moved)
-        for (long i = 0; i < np; ++i)
+        if (p.state[i] == GrainState::glued)
           {
-            if (p.state[i] == GrainState::glued)
-              {
-                p.xr[i].x = p.anchor[i].x;
-                p.xr[i].y = p.anchor[i].y;
-                p.xr[i].z = p.anchor[i].z + h;
-                p.v[i]    = {0, 0, vh};
-              }
-            else
-              {
-                const double im = p.inv_mass[i];
-                Vec3 &       v  = p.v[i];
-                v.x += hdt * (p.f[i].x * im + g.x - drag * v.x);
-                v.y += hdt * (p.f[i].y * im + g.y - drag * v.y);
-                v.z += hdt * (p.f[i].z * im + g.z - drag * v.z);
-                if (rot)
-                  {
-                    Vec3 &w = p.w[i];
-                    const double ii = p.inv_inertia[i];
-                    w.x += hdt * (p.t[i].x * ii - drag * w.x);
-                    w.y += hdt * (p.t[i].y * ii - drag * w.y);
-                    w.z += hdt * (p.t[i].z * ii - drag * w.z);
-                  }
-                p.xr[i].x += dt * v.x;
-                p.xr[i].y += dt * v.y;
-                p.xr[i].z += dt * v.z;
-              }
-            p.f[i]        = Vec3{};
-            p.t[i]        = Vec3{};
-            p.contacts[i] = 0;
-            if (p.state[i] == GrainState::free)
-              {
-                if (rot)
-                  ff.template wall_contact<true>(p, i, walls.data(), nw, dt);
-                else
-                  ff.template wall_contact<false>(p, i, walls.data(), nw, dt);
-              }
-            if (check)
-              {
-                const double dx = p.xr[i].x - ref[i].x, dy = p.xr[i].y - ref[i].y,
-                             dz = p.xr[i].z - ref[i].z;
-                moved |= (dx * dx + dy * dy + dz * dz > lim2);
-              }
+            p.xr[i].x = p.anchor[i].x;
+            p.xr[i].y = p.anchor[i].y;
+            p.xr[i].z = p.anchor[i].z + h;
+            p.v[i]    = {0, 0, vh};
           }
-        if (rebuild_requested || moved)
+        else
           {
-            update_ballistic();
-            list.build(p, settings.domain);
-            rebuild_requested = false;
-          }
-        ff.add_pair_forces(p, list, settings.domain, dt);
-        // Second half kick, and the take-off bookkeeping of the launch
-        // recorder: where each grain lost its last contact, and whether it
-        // is now out of contact above the launch height.
-        const double cut   = h + settings.launch_height;
-        int          fresh = 0;
-#pragma omp parallel for schedule(static) reduction(| : fresh)
-        for (long i = 0; i < np; ++i)
-          {
-            if (p.state[i] == GrainState::glued)
-              continue;
             const double im = p.inv_mass[i];
             Vec3 &       v  = p.v[i];
             v.x += hdt * (p.f[i].x * im + g.x - drag * v.x);
@@ -255,30 +192,194 @@ namespace cocoa::dem
             v.z += hdt * (p.f[i].z * im + g.z - drag * v.z);
             if (rot)
               {
-                Vec3 &w = p.w[i];
+                Vec3 &       w  = p.w[i];
                 const double ii = p.inv_inertia[i];
                 w.x += hdt * (p.t[i].x * ii - drag * w.x);
                 w.y += hdt * (p.t[i].y * ii - drag * w.y);
                 w.z += hdt * (p.t[i].z * ii - drag * w.z);
               }
-            std::uint8_t &fl = p.launched[i];
-            if (p.contacts[i] == 0)
-              {
-                if ((fl & launch_flag::was_in_contact) || p.takeoff[i].t < 0)
-                  p.takeoff[i] = {t, {p.xr[i].x, p.xr[i].y, p.xr[i].z}, v};
-                fl &= ~launch_flag::was_in_contact;
-                if (!(fl & launch_flag::recorded) && p.xr[i].z > cut)
-                  {
-                    fl |= launch_flag::fresh | launch_flag::recorded;
-                    fresh = 1;
-                  }
-              }
-            else
-              fl |= launch_flag::was_in_contact;
+            p.xr[i].x += dt * v.x;
+            p.xr[i].y += dt * v.y;
+            p.xr[i].z += dt * v.z;
           }
-        any_fresh = fresh != 0;
-        if (after_step)
-          after_step(*this);
+        p.f[i]        = Vec3{};
+        p.t[i]        = Vec3{};
+        p.contacts[i] = 0;
+        if (p.state[i] == GrainState::free)
+          {
+            if (rot)
+              ff.template wall_contact<true>(p, i, walls.data(), nw, dt);
+            else
+              ff.template wall_contact<false>(p, i, walls.data(), nw, dt);
+          }
+        if (check)
+          {
+            const double dx = p.xr[i].x - ref[i].x, dy = p.xr[i].y - ref[i].y,
+                         dz = p.xr[i].z - ref[i].z;
+            moved |= (dx * dx + dy * dy + dz * dz > lim2);
+          }
+      }
+    return moved;
+  }
+
+  __attribute__((noinline)) int
+  Simulation::kick_range(long b, long e, double t, double cut)
+  {
+    Particles &  p    = particles;
+    const double hdt  = 0.5 * settings.dt;
+    const Vec3   g    = settings.gravity;
+    const double drag = settings.drag;
+    const bool   rot  = settings.contact.rotation;
+    int          fresh = 0;
+    for (long i = b; i < e; ++i)
+      {
+        if (p.state[i] == GrainState::glued)
+          continue;
+        const double im = p.inv_mass[i];
+        Vec3 &       v  = p.v[i];
+        v.x += hdt * (p.f[i].x * im + g.x - drag * v.x);
+        v.y += hdt * (p.f[i].y * im + g.y - drag * v.y);
+        v.z += hdt * (p.f[i].z * im + g.z - drag * v.z);
+        if (rot)
+          {
+            Vec3 &       w  = p.w[i];
+            const double ii = p.inv_inertia[i];
+            w.x += hdt * (p.t[i].x * ii - drag * w.x);
+            w.y += hdt * (p.t[i].y * ii - drag * w.y);
+            w.z += hdt * (p.t[i].z * ii - drag * w.z);
+          }
+        std::uint8_t &fl = p.launched[i];
+        if (p.contacts[i] == 0)
+          {
+            if ((fl & launch_flag::was_in_contact) || p.takeoff[i].t < 0)
+              p.takeoff[i] = {t, {p.xr[i].x, p.xr[i].y, p.xr[i].z}, v};
+            fl &= ~launch_flag::was_in_contact;
+            if (!(fl & launch_flag::recorded) && p.xr[i].z > cut)
+              {
+                fl |= launch_flag::fresh | launch_flag::recorded;
+                fresh = 1;
+              }
+          }
+        else
+          fl |= launch_flag::was_in_contact;
+      }
+    return fresh;
+  }
+
+  template <class FF>
+  void
+  Simulation::advance_with(const FF &ff, unsigned long n,
+                           const std::function<void(Simulation &)> &after_step)
+  {
+    // One parallel region for many steps: the threads go through the phases
+    // of a step together (their own static share of the grains for the two
+    // half steps, the work units for the pair forces, barriers between, the
+    // serial parts in `single`). The region is left only to rebuild the
+    // neighbour list (mid-step, after the drift) and when the n steps are
+    // done. The half steps are separate functions (drift_range, kick_range)
+    // so that they compile as plain loops.
+    const long np = static_cast<long>(particles.size());
+    // Shared by the threads of the region.
+    unsigned long      k        = 0;     // steps completed
+    bool               mid_step = false; // re-entering after a rebuild
+    double             t = 0, h = 0, vh = 0;
+    bool               check = false;
+    int                moved = 0, fresh = 0;
+    bool               stop = false, build = false;
+    std::exception_ptr error;
+    while (k < n && !stop)
+      {
+#pragma omp parallel
+        {
+          const long nt = omp_get_num_threads(), id = omp_get_thread_num();
+          const long b = np * id / nt, e = np * (id + 1) / nt;
+          while (true)
+            {
+              if (!mid_step)
+                {
+#pragma omp single
+                  {
+                    ++step_;
+                    t = time();
+                    try
+                      {
+                        h  = floor ? floor->displacement(t) : 0;
+                        vh = floor ? floor->velocity(t) : 0;
+                        update_walls(t);
+                      }
+                    catch (...)
+                      {
+                        error = std::current_exception();
+                        stop  = true;
+                      }
+                    check = list.reference().size() == particles.size();
+                    moved = !check;
+                  }
+                  if (stop)
+                    break;
+                  const int m = drift_range(ff, b, e, h, vh, check);
+                  if (m)
+                    {
+#pragma omp atomic update
+                      moved |= m;
+                    }
+#pragma omp barrier
+                  if (rebuild_requested || moved)
+                    {
+                      // Leave the region; the list is rebuilt outside it and
+                      // the step goes on from the pair forces.
+#pragma omp single
+                      build = true;
+                      break;
+                    }
+                }
+              else
+                {
+#pragma omp barrier
+#pragma omp single
+                  mid_step = false;
+                }
+              ff.add_pair_forces(particles, list, settings.domain, settings.dt);
+              const int fr = kick_range(b, e, t, h + settings.launch_height);
+              if (fr)
+                {
+#pragma omp atomic update
+                  fresh |= fr;
+                }
+#pragma omp barrier
+#pragma omp single
+              {
+                any_fresh = fresh != 0;
+                fresh     = 0;
+                ++k;
+                // An exception must not leave the region: keep it, stop, and
+                // throw it after the region.
+                if (after_step)
+                  try
+                    {
+                      after_step(*this);
+                    }
+                  catch (...)
+                    {
+                      error = std::current_exception();
+                      stop  = true;
+                    }
+              }
+              // (the barrier of `single`: every thread sees k and stop)
+              if (k >= n || stop)
+                break;
+            }
+        }
+        if (error)
+          std::rethrow_exception(error);
+        if (build)
+          {
+            update_ballistic();
+            list.build(particles, settings.domain);
+            rebuild_requested = false;
+            build             = false;
+            mid_step          = true;
+          }
       }
   }
 

@@ -175,5 +175,17 @@ namespace cocoa::dem
     template <class FF>
     void
     evaluate_forces(const FF &ff);
+    /// First half of a step for grains [b, e): half kick, drift (glued
+    /// grains follow the floor at height @p h, speed @p vh), forces reset,
+    /// wall contacts; returns whether one moved more than skin/2 since the
+    /// last list build (checked if @p check).
+    template <class FF>
+    int
+    drift_range(const FF &ff, long b, long e, double h, double vh, bool check);
+    /// Second half kick for grains [b, e) and the take-off bookkeeping at
+    /// time @p t (launch height @p cut); returns whether a grain was newly
+    /// flagged as launched.
+    int
+    kick_range(long b, long e, double t, double cut);
   };
 } // namespace cocoa::dem

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cmath>
+#include <vector>
 
 namespace cocoa::dem
 {
@@ -77,4 +78,23 @@ namespace cocoa::dem
   {
     double x, y, z, r;
   };
+  /// x0, y0, z0, x1, ... (the layout of an n x 3 HDF5 data set).
+  inline std::vector<double>
+  flatten(const std::vector<Vec3> &a)
+  {
+    std::vector<double> d(3 * a.size());
+    for (std::size_t i = 0; i < a.size(); ++i)
+      d[3 * i] = a[i].x, d[3 * i + 1] = a[i].y, d[3 * i + 2] = a[i].z;
+    return d;
+  }
+
+  /// The inverse of flatten().
+  inline std::vector<Vec3>
+  unflatten(const std::vector<double> &a)
+  {
+    std::vector<Vec3> v(a.size() / 3);
+    for (std::size_t i = 0; i < v.size(); ++i)
+      v[i] = {a[3 * i], a[3 * i + 1], a[3 * i + 2]};
+    return v;
+  }
 } // namespace cocoa::dem

@@ -3,6 +3,8 @@ cocoa_unit_test(NAME dem_collision SOURCES test_collision.cc LIBS cocoa_dem)
 cocoa_unit_test(NAME dem_energy SOURCES test_energy.cc LIBS cocoa_dem)
 cocoa_unit_test(NAME dem_floor SOURCES test_floor.cc LIBS cocoa_dem)
 cocoa_unit_test(NAME dem_friction SOURCES test_friction.cc LIBS cocoa_dem)
+# The threaded pair loop's work units: complete and conflict-free.
+cocoa_unit_test(NAME dem_work_units SOURCES test_work_units.cc LIBS cocoa_dem)
 # Verification 5: same results for 1 and 2 threads; restart equals an
 # uninterrupted run (a real SIGKILL after the first checkpoint).
 cocoa_script_test(NAME dem.determinism NP 2

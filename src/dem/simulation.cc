@@ -17,6 +17,26 @@ namespace cocoa::dem
         r = std::max(r, x.r);
       return r;
     }
+
+    /// Half kick of grain @p i: velocity (and spin if @p rot) over @p hdt
+    /// under its force and torque, gravity @p g and the drag [1/s].
+    inline __attribute__((always_inline)) void
+    half_kick(Particles &p, long i, double hdt, const Vec3 &g, double drag, bool rot)
+    {
+      const double im = p.inv_mass[i];
+      Vec3 &       v  = p.v[i];
+      v.x += hdt * (p.f[i].x * im + g.x - drag * v.x);
+      v.y += hdt * (p.f[i].y * im + g.y - drag * v.y);
+      v.z += hdt * (p.f[i].z * im + g.z - drag * v.z);
+      if (rot)
+        {
+          Vec3 &       w  = p.w[i];
+          const double ii = p.inv_inertia[i];
+          w.x += hdt * (p.t[i].x * ii - drag * w.x);
+          w.y += hdt * (p.t[i].y * ii - drag * w.y);
+          w.z += hdt * (p.t[i].z * ii - drag * w.z);
+        }
+    }
   } // namespace
 
   Simulation::Simulation(Particles                          grains,
@@ -185,19 +205,8 @@ namespace cocoa::dem
           }
         else
           {
-            const double im = p.inv_mass[i];
-            Vec3 &       v  = p.v[i];
-            v.x += hdt * (p.f[i].x * im + g.x - drag * v.x);
-            v.y += hdt * (p.f[i].y * im + g.y - drag * v.y);
-            v.z += hdt * (p.f[i].z * im + g.z - drag * v.z);
-            if (rot)
-              {
-                Vec3 &       w  = p.w[i];
-                const double ii = p.inv_inertia[i];
-                w.x += hdt * (p.t[i].x * ii - drag * w.x);
-                w.y += hdt * (p.t[i].y * ii - drag * w.y);
-                w.z += hdt * (p.t[i].z * ii - drag * w.z);
-              }
+            half_kick(p, i, hdt, g, drag, rot);
+            const Vec3 &v = p.v[i];
             p.xr[i].x += dt * v.x;
             p.xr[i].y += dt * v.y;
             p.xr[i].z += dt * v.z;
@@ -235,19 +244,8 @@ namespace cocoa::dem
       {
         if (p.state[i] == GrainState::glued)
           continue;
-        const double im = p.inv_mass[i];
-        Vec3 &       v  = p.v[i];
-        v.x += hdt * (p.f[i].x * im + g.x - drag * v.x);
-        v.y += hdt * (p.f[i].y * im + g.y - drag * v.y);
-        v.z += hdt * (p.f[i].z * im + g.z - drag * v.z);
-        if (rot)
-          {
-            Vec3 &       w  = p.w[i];
-            const double ii = p.inv_inertia[i];
-            w.x += hdt * (p.t[i].x * ii - drag * w.x);
-            w.y += hdt * (p.t[i].y * ii - drag * w.y);
-            w.z += hdt * (p.t[i].z * ii - drag * w.z);
-          }
+        half_kick(p, i, hdt, g, drag, rot);
+        const Vec3 &  v  = p.v[i];
         std::uint8_t &fl = p.launched[i];
         if (p.contacts[i] == 0)
           {

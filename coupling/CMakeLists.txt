@@ -1,5 +1,6 @@
 # The coupling between stages and the pipeline driver (`cocoa FILE.prm`).
 add_library(cocoa_coupling STATIC
+  collective_error.cc
   dem_bins_stage.cc
   dem_launches.cc
   ejecta_builder.cc

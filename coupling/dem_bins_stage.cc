@@ -5,6 +5,7 @@
 #include "common/hdf5_file.h"
 #include "common/output_directory.h"
 #include "common/progress.h"
+#include "coupling/collective_error.h"
 #include "coupling/floor_stage.h"
 #include "coupling/parameter_tools.h"
 #include "dem/stage.h"
@@ -201,11 +202,11 @@ namespace cocoa::coupling
                   << s.flight_time << " s" << std::endl;
 
       std::vector<double> wall(jobs.size(), 0.0), skipped(jobs.size(), 0.0);
-      int         kind = 0; // 0 ok, 1 input, 2 run
+      int         kind = no_failure;
       std::string message;
       for (std::size_t i : order)
         {
-          if (owner[i] != group || kind != 0)
+          if (owner[i] != group || kind != no_failure)
             continue;
           const Job &j = jobs[i];
           try
@@ -276,29 +277,16 @@ namespace cocoa::coupling
             }
           catch (const InputError &e)
             {
-              kind = 1, message = e.what();
+              kind = input_failure, message = e.what();
             }
           catch (const RunError &e)
             {
-              kind = 2, message = e.what();
+              kind = run_failure, message = e.what();
             }
         }
       MPI_Comm_free(&comm);
       // Any group's failure stops every rank, with the first failing rank's message.
-      int worst = 0;
-      MPI_Allreduce(&kind, &worst, 1, MPI_INT, MPI_MAX, ctx.comm);
-      if (worst != 0)
-        {
-          int mine = kind == worst ? rank : size, first = 0;
-          MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, ctx.comm);
-          int n = int(message.size());
-          MPI_Bcast(&n, 1, MPI_INT, first, ctx.comm);
-          message.resize(n);
-          MPI_Bcast(message.data(), n, MPI_CHAR, first, ctx.comm);
-          if (worst == 1)
-            throw InputError(message);
-          throw RunError(message);
-        }
+      throw_first_failure(kind, message, ctx.comm);
       std::vector<double> wall_all(jobs.size()), skipped_all(jobs.size());
       MPI_Reduce(wall.data(), wall_all.data(), int(jobs.size()), MPI_DOUBLE, MPI_SUM, 0, ctx.comm);
       MPI_Reduce(skipped.data(), skipped_all.data(), int(jobs.size()), MPI_DOUBLE, MPI_SUM, 0,

@@ -6,6 +6,7 @@
 #include "common/json.h"
 #include "common/output_directory.h"
 #include "common/progress.h"
+#include "coupling/collective_error.h"
 #include "coupling/dem_bins_stage.h"
 #include "coupling/ejecta_stage.h"
 #include "coupling/floor_stage.h"
@@ -238,7 +239,7 @@ namespace cocoa::coupling
     void
     run_on_all_ranks(const Stage &stage, RunContext &ctx)
     {
-      int         kind = 0; // 0 ok, 1 input, 2 run, 3 other
+      int         kind = no_failure;
       std::string message;
       try
         {
@@ -246,33 +247,17 @@ namespace cocoa::coupling
         }
       catch (const InputError &e)
         {
-          kind = 1, message = e.what();
+          kind = input_failure, message = e.what();
         }
       catch (const RunError &e)
         {
-          kind = 2, message = e.what();
+          kind = run_failure, message = e.what();
         }
       catch (const std::exception &e)
         {
-          kind = 3, message = e.what();
+          kind = other_failure, message = e.what();
         }
-      int worst = 0, rank = 0, size = 1;
-      MPI_Comm_rank(ctx.comm, &rank);
-      MPI_Comm_size(ctx.comm, &size);
-      MPI_Allreduce(&kind, &worst, 1, MPI_INT, MPI_MAX, ctx.comm);
-      if (worst == 0)
-        return;
-      int mine = kind == worst ? rank : size, first = 0;
-      MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, ctx.comm);
-      int n = int(message.size());
-      MPI_Bcast(&n, 1, MPI_INT, first, ctx.comm);
-      message.resize(n);
-      MPI_Bcast(message.data(), n, MPI_CHAR, first, ctx.comm);
-      if (worst == 1)
-        throw InputError(message);
-      if (worst == 2)
-        throw RunError(message);
-      throw std::runtime_error(message);
+      throw_first_failure(kind, message, ctx.comm);
     }
 
     /// Record a step's wall time in pipeline_timing.csv (rank 0).

@@ -186,9 +186,10 @@ namespace cocoa::dem
       layer_begin[k] = cell_start[static_cast<std::size_t>(k) * nx * ny];
     // Work units: blocks of y-rows per layer, an even number of blocks when
     // rows wrap around (so that blocks 0 and n_b - 1 differ in parity). Two
-    // rows per block suffice for the colouring; blocks of at least 8 rows
-    // keep the sweep through memory long (2-3 % faster on one thread than
-    // blocks of 2 rows, measured on the 22,000-grain box).
+    // rows per block suffice for the colouring; longer blocks keep the sweep
+    // through memory long (whole layers ran 2-3 % faster on one thread than
+    // blocks of 2 rows on the 22,000-grain box; 8 rows is a compromise with
+    // load balance, not measured on its own).
     constexpr int rows = 8;
     const int     n_b  = d.periodic ? (ny >= 2 * rows ? 2 * (ny / (2 * rows)) : 1) :
                                       std::max(1, ny / rows);

@@ -12,3 +12,13 @@ cocoa_script_test(NAME coupling.report
   COMMAND ${COCOA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_report.py
           ${CMAKE_CURRENT_BINARY_DIR}/output/tiny_pipeline/report)
 set_tests_properties(coupling.report PROPERTIES FIXTURES_REQUIRED tiny_pipeline)
+
+# A failure on one rank becomes the same exception on every rank (2 ranks).
+add_executable(test_coupling_collective_error test_collective_error.cc
+               ${COCOA_TEST_TOOLS}/gtest_main_mpi.cc)
+target_link_libraries(test_coupling_collective_error cocoa_coupling GTest::gtest)
+cocoa_setup_target(test_coupling_collective_error)
+add_test(NAME coupling.collective_error
+         COMMAND ${COCOA_MPIEXEC} -np 2 $<TARGET_FILE:test_coupling_collective_error>)
+set_tests_properties(coupling.collective_error PROPERTIES LABELS "quick;unit"
+                     ENVIRONMENT "${COCOA_TEST_ENV}")

@@ -1,0 +1,30 @@
+#include "coupling/collective_error.h"
+
+#include "common/error.h"
+
+#include <stdexcept>
+
+namespace cocoa::coupling
+{
+  void
+  throw_first_failure(int kind, std::string message, MPI_Comm comm)
+  {
+    int worst = 0, rank = 0, size = 1;
+    MPI_Comm_rank(comm, &rank);
+    MPI_Comm_size(comm, &size);
+    MPI_Allreduce(&kind, &worst, 1, MPI_INT, MPI_MAX, comm);
+    if (worst == no_failure)
+      return;
+    int mine = kind == worst ? rank : size, first = 0;
+    MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, comm);
+    int n = int(message.size());
+    MPI_Bcast(&n, 1, MPI_INT, first, comm);
+    message.resize(n);
+    MPI_Bcast(message.data(), n, MPI_CHAR, first, comm);
+    if (worst == input_failure)
+      throw InputError(message);
+    if (worst == run_failure)
+      throw RunError(message);
+    throw std::runtime_error(message);
+  }
+} // namespace cocoa::coupling

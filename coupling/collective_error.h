@@ -1,0 +1,26 @@
+// A failure on some ranks of a collective step, made the same exception on
+// every rank, so that no rank is left waiting in a later collective.
+#pragma once
+
+#include <mpi.h>
+
+#include <string>
+
+namespace cocoa::coupling
+{
+  /// What a rank caught: 0 nothing, 1 InputError, 2 RunError, 3 another
+  /// std::exception.
+  enum FailureKind : int
+  {
+    no_failure    = 0,
+    input_failure = 1,
+    run_failure   = 2,
+    other_failure = 3
+  };
+
+  /// Collective over @p comm: if any rank reports a failure, every rank
+  /// throws the worst kind (InputError, RunError, std::runtime_error) with
+  /// the message of the first rank that reported that kind.
+  void
+  throw_first_failure(int kind, std::string message, MPI_Comm comm);
+} // namespace cocoa::coupling

@@ -2,6 +2,8 @@
 
 #include "common/error.h"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -214,7 +216,7 @@ namespace cocoa::dem
     // 4. The half list: pairs (i, j > i) closer than r_i + r_j + skin, except
     //    pairs of two glued grains (they never move relative to each other).
     const std::size_t n_active = layer_begin.back();
-    begin.assign(n + 1, 0);
+    const double      ilx = 1 / d.lx, ily = 1 / d.ly;
     auto visit = [&](std::size_t i, auto &&emit) {
       const auto &xi = p.xr[i];
       const int ix = clampi(static_cast<int>(std::floor((xi.x - x0) / hx)), nx);
@@ -253,8 +255,11 @@ namespace cocoa::dem
                       const double ddz = xi.z - xj.z;
                       if (d.periodic)
                         {
-                          ddx -= d.lx * std::nearbyint(ddx / d.lx);
-                          ddy -= d.ly * std::nearbyint(ddy / d.ly);
+                          // (the nearest image; |ddx| / lx is never near 1/2
+                          // for a pair of neighbouring cells, so multiplying
+                          // by 1 / lx picks the same image as dividing)
+                          ddx -= d.lx * std::nearbyint(ddx * ilx);
+                          ddy -= d.ly * std::nearbyint(ddy * ily);
                         }
                       const double cut = xi.r + xj.r + skin_;
                       if (ddx * ddx + ddy * ddy + ddz * ddz < cut * cut)
@@ -264,42 +269,54 @@ namespace cocoa::dem
             }
         }
     };
+    // One visit of the cells per grain: each thread lists the neighbours of
+    // its own contiguous share of the grains in a buffer of its own, then
+    // copies it to its place in the list once the counts are summed.
     const long na = static_cast<long>(n_active);
-#pragma omp parallel for schedule(dynamic, 256)
-    for (long i = 0; i < na; ++i)
+    begin.assign(n + 1, 0);
+    found.resize(static_cast<std::size_t>(omp_get_max_threads()));
+#pragma omp parallel
+    {
+      const long nt = omp_get_num_threads(), id = omp_get_thread_num();
+      const long b = na * id / nt, e = na * (id + 1) / nt;
+      auto &     mine = found[id];
+      mine.clear();
+      for (long i = b; i < e; ++i)
+        {
+          const std::size_t s0 = mine.size();
+          visit(static_cast<std::size_t>(i),
+                [&](std::uint32_t j) { mine.push_back(j); });
+          // Sorted neighbours: the pair order does not depend on the cell
+          // visiting order, and memory access goes forward.
+          std::sort(mine.begin() + s0, mine.end());
+          begin[i + 1] = static_cast<std::uint32_t>(mine.size() - s0);
+        }
+#pragma omp barrier
+#pragma omp single
       {
-        std::uint32_t count = 0;
-        visit(static_cast<std::size_t>(i), [&](std::uint32_t) { ++count; });
-        begin[i + 1] = count;
+        for (std::size_t i = 0; i < n; ++i)
+          begin[i + 1] += begin[i];
+        neighbour.resize(begin[n]);
+        history.assign(begin[n], Vec3{});
       }
-    for (std::size_t i = 0; i < n; ++i)
-      begin[i + 1] += begin[i];
-    neighbour.resize(begin[n]);
-    history.assign(begin[n], Vec3{});
-#pragma omp parallel for schedule(dynamic, 256)
-    for (long i = 0; i < na; ++i)
-      {
-        std::uint32_t s = begin[i];
-        visit(static_cast<std::size_t>(i), [&](std::uint32_t j) {
-          neighbour[s++] = j;
-        });
-        // Sorted neighbours: the pair order does not depend on the cell
-        // visiting order, and memory access goes forward.
-        std::sort(neighbour.begin() + begin[i], neighbour.begin() + begin[i + 1]);
-        // Install the springs carried over from the previous list.
-        const std::uint32_t a = p.id[i];
-        if (a + 1 < pend_begin.size() && pend_begin[a] != pend_begin[a + 1])
-          for (std::uint32_t t = begin[i]; t < begin[i + 1]; ++t)
-            {
-              const std::uint32_t b = p.id[neighbour[t]];
-              for (std::uint32_t q = pend_begin[a]; q < pend_begin[a + 1]; ++q)
-                if (pend_other[q] == b)
-                  {
-                    history[t] = pend_spring[q];
-                    break;
-                  }
-            }
-      }
+      std::copy(mine.begin(), mine.end(), neighbour.begin() + begin[b]);
+      // Install the springs carried over from the previous list.
+      for (long i = b; i < e; ++i)
+        {
+          const std::uint32_t a = p.id[i];
+          if (a + 1 < pend_begin.size() && pend_begin[a] != pend_begin[a + 1])
+            for (std::uint32_t t = begin[i]; t < begin[i + 1]; ++t)
+              {
+                const std::uint32_t bj = p.id[neighbour[t]];
+                for (std::uint32_t q = pend_begin[a]; q < pend_begin[a + 1]; ++q)
+                  if (pend_other[q] == bj)
+                    {
+                      history[t] = pend_spring[q];
+                      break;
+                    }
+              }
+        }
+    }
     have_pending = false;
     pend_begin.clear();
     pend_other.clear();

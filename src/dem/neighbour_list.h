@@ -63,7 +63,7 @@ namespace cocoa::dem
       return begin.capacity() * 4 + neighbour.capacity() * 4 +
              history.capacity() * sizeof(Vec3) + layer_begin.capacity() * 4 +
              units.capacity() * 8 +
-             x_at_build.capacity() * sizeof(Vec3);
+             x_at_build.capacity() * sizeof(Vec3) + found_bytes();
     }
 
     unsigned long
@@ -98,6 +98,16 @@ namespace cocoa::dem
     double cell_;
     std::vector<Vec3> x_at_build;
     unsigned long     builds = 0;
+    /// Per-thread neighbour buffers of build(), kept for their capacity.
+    std::vector<std::vector<std::uint32_t>> found;
+    std::size_t
+    found_bytes() const
+    {
+      std::size_t b = 0;
+      for (const auto &f : found)
+        b += f.capacity() * 4;
+      return b;
+    }
     // Springs waiting to be installed: per grain id, (other id, spring).
     std::vector<std::uint32_t> pend_begin, pend_other;
     std::vector<Vec3>          pend_spring;

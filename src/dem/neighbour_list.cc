@@ -255,9 +255,11 @@ namespace cocoa::dem
                       const double ddz = xi.z - xj.z;
                       if (d.periodic)
                         {
-                          // (the nearest image; |ddx| / lx is never near 1/2
-                          // for a pair of neighbouring cells, so multiplying
-                          // by 1 / lx picks the same image as dividing)
+                          // (the nearest image; multiplying by 1 / lx can
+                          // pick another image than dividing only where
+                          // ddx / lx is within round-off of 1/2, and there
+                          // both images are half a box, more than 1.5 cells,
+                          // away: the list is the same)
                           ddx -= d.lx * std::nearbyint(ddx * ilx);
                           ddy -= d.ly * std::nearbyint(ddy * ily);
                         }

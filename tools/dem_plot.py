@@ -4,7 +4,7 @@
   dem_plot.py quantiles RUN_DIR --out PNG [--title T]
       median height and vertical velocity of the lowest and highest 10 % of
       the grains, and the floor, versus time (RUN_DIR/quantiles.csv)
-  dem_plot.py histogram RUN_DIR [RUN_DIR ...] --out PNG
+  dem_plot.py histogram RUN_DIR [RUN_DIR ...] --out PNG [--labels A,B,...] [--title T]
       launch-speed histograms (RUN_DIR/launches.h5) with Dimorphos' escape
       speed and the binary's marked
   dem_plot.py compare CSV CSV [CSV ...] --labels A,B,... --out PNG
@@ -49,7 +49,11 @@ def quantiles(args):
 
 def histogram(args):
     fig, ax = plt.subplots(figsize=(7, 4))
-    for run in args.runs:
+    names = args.labels.split(",") if args.labels else \
+        [os.path.basename(os.path.normpath(run)) for run in args.runs]
+    if len(names) != len(args.runs):
+        raise SystemExit(f"--labels has {len(names)} names for {len(args.runs)} runs")
+    for run, name in zip(args.runs, names):
         with h5py.File(os.path.join(run, "launches.h5")) as f:
             e = f["histogram/speed_edges_m_s"][()]
             c = f["histogram/counts"][()]
@@ -57,7 +61,7 @@ def histogram(args):
             v_esc = f.attrs["escape_speed_m_s"]
             v_sys = f.attrs["system_escape_speed_m_s"]
             fe, fs = f.attrs["fraction_above_escape"], f.attrs["fraction_above_system_escape"]
-        label = f"{os.path.basename(os.path.normpath(run))}: {int(c.sum())} of {int(n)} launched; " \
+        label = f"{name}: {int(c.sum())} of {int(n)} launched; " \
                 f"{100 * fe:.0f} % > v_esc, {100 * fs:.0f} % > v_esc,binary"
         ax.stairs(c, e, label=label)
     ax.axvline(v_esc, color="k", ls="--", label=f"Dimorphos escape speed {v_esc:.3f} m/s")
@@ -68,6 +72,8 @@ def histogram(args):
     ax.set_xlabel("launch speed [m/s]")
     ax.set_ylabel("grains per bin")
     ax.legend(fontsize=7, loc="upper left")
+    if args.title:
+        ax.set_title(args.title)
     fig.tight_layout()
     fig.savefig(args.out, dpi=120)
 

@@ -6,6 +6,16 @@
 
 namespace cocoa::coupling
 {
+  int
+  failure_kind(const std::exception &e)
+  {
+    if (dynamic_cast<const InputError *>(&e))
+      return input_failure;
+    if (dynamic_cast<const RunError *>(&e))
+      return run_failure;
+    return other_failure;
+  }
+
   void
   throw_first_failure(int kind, std::string message, MPI_Comm comm)
   {

@@ -4,6 +4,7 @@
 
 #include <mpi.h>
 
+#include <exception>
 #include <string>
 
 namespace cocoa::coupling
@@ -17,6 +18,11 @@ namespace cocoa::coupling
     run_failure   = 2,
     other_failure = 3
   };
+
+  /// The kind of a caught exception: input_failure for an InputError,
+  /// run_failure for a RunError, other_failure for anything else.
+  int
+  failure_kind(const std::exception &e);
 
   /// Collective over @p comm: if any rank reports a failure, every rank
   /// throws the worst kind (InputError, RunError, std::runtime_error) with

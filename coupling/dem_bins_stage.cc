@@ -275,13 +275,11 @@ namespace cocoa::coupling
                   std::cout << buf << std::flush;
                 }
             }
-          catch (const InputError &e)
+          catch (const std::exception &e)
             {
-              kind = input_failure, message = e.what();
-            }
-          catch (const RunError &e)
-            {
-              kind = run_failure, message = e.what();
+              // (any exception: one leaving this loop on some ranks only
+              // would leave the others waiting below)
+              kind = failure_kind(e), message = e.what();
             }
         }
       MPI_Comm_free(&comm);

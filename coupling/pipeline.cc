@@ -245,17 +245,9 @@ namespace cocoa::coupling
         {
           stage.run(ctx);
         }
-      catch (const InputError &e)
-        {
-          kind = input_failure, message = e.what();
-        }
-      catch (const RunError &e)
-        {
-          kind = run_failure, message = e.what();
-        }
       catch (const std::exception &e)
         {
-          kind = other_failure, message = e.what();
+          kind = failure_kind(e), message = e.what();
         }
       throw_first_failure(kind, message, ctx.comm);
     }

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <stdexcept>
 #include <string>
 
 using namespace cocoa;
@@ -66,4 +67,11 @@ TEST(CollectiveError, WorstKindWinsWithItsFirstRanksMessage)
       {
         EXPECT_EQ(std::string(e.what()), "from rank 1");
       }
+}
+
+TEST(CollectiveError, FailureKindOfEachException)
+{
+  EXPECT_EQ(failure_kind(InputError("bad entry")), input_failure);
+  EXPECT_EQ(failure_kind(RunError("blow-up")), run_failure);
+  EXPECT_EQ(failure_kind(std::runtime_error("other")), other_failure);
 }

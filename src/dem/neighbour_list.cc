@@ -299,9 +299,13 @@ namespace cocoa::dem
         for (std::size_t i = 0; i < n; ++i)
           begin[i + 1] += begin[i];
         neighbour.resize(begin[n]);
+        owner.resize(begin[n]);
         history.assign(begin[n], Vec3{});
       }
       std::copy(mine.begin(), mine.end(), neighbour.begin() + begin[b]);
+      for (long i = b; i < e; ++i)
+        std::fill(owner.begin() + begin[i], owner.begin() + begin[i + 1],
+                  static_cast<std::uint32_t>(i));
       // Install the springs carried over from the previous list.
       for (long i = b; i < e; ++i)
         {

@@ -46,6 +46,9 @@ namespace cocoa::dem
     /// Pairs of grain i: neighbour[begin[i] .. begin[i+1]).
     std::vector<std::uint32_t> begin;
     std::vector<std::uint32_t> neighbour;
+    /// The grain i of each pair: owner[s] = i for s in [begin[i], begin[i+1])
+    /// (so that the force loop runs over pairs without a loop per grain).
+    std::vector<std::uint32_t> owner;
     /// Tangential spring of each pair, i relative to j [m].
     std::vector<Vec3> history;
     /// Grains of z-layer k of cells: [layer_begin[k], layer_begin[k+1]).
@@ -60,7 +63,7 @@ namespace cocoa::dem
     std::size_t
     memory_bytes() const
     {
-      return begin.capacity() * 4 + neighbour.capacity() * 4 +
+      return begin.capacity() * 4 + neighbour.capacity() * 4 + owner.capacity() * 4 +
              history.capacity() * sizeof(Vec3) + layer_begin.capacity() * 4 +
              units.capacity() * 8 +
              x_at_build.capacity() * sizeof(Vec3) + found_bytes();

@@ -13,15 +13,17 @@
 // units of a colour touch disjoint grains). Every grain receives its
 // contributions in an order that does not depend on the number of threads.
 //
-// Threads: add_pair_forces() is a worksharing construct: call it from every
-// thread of a parallel region (it ends with a barrier), or outside one (then
-// one thread does all the work). compute() opens its own region.
+// Threads: call add_pair_forces() from every thread of a parallel region,
+// each with its share of the grains (it ends with a barrier), or outside one
+// with all grains. compute() opens its own region.
 #pragma once
 
 #include "dem/contact_settings.h"
 #include "dem/domain.h"
 #include "dem/neighbour_list.h"
 #include "dem/particles.h"
+
+#include <omp.h>
 
 #include <algorithm>
 #include <type_traits>
@@ -52,11 +54,12 @@ namespace cocoa::dem
     compute(Particles &p, NeighbourList &nl, const Domain &d,
             const Wall *walls, double dt) const;
 
-    /// The pair contacts only, added to the forces already there. Called by
-    /// all threads of the enclosing parallel region, or outside any.
+    /// The pair contacts, added to the forces already there. Called by all
+    /// @p nt threads of the enclosing parallel region (thread @p id), or
+    /// outside any region with nt = 1.
     void
     add_pair_forces(Particles &p, NeighbourList &nl, const Domain &d,
-                    double dt) const;
+                    double dt, int nt, int id) const;
 
     /// Wall contacts of grain @p i, added to its force (the integrator calls
     /// this right after moving the grain, in the same pass).
@@ -74,8 +77,9 @@ namespace cocoa::dem
     }
 
   private:
+    /// The pairs of grains [b, e); returns the number of contacts.
     template <bool Rot, bool Periodic, bool Rolling>
-    void
+    std::uint32_t
     pairs(Particles &p, NeighbourList &nl, const Domain &d, double dt,
           std::size_t b, std::size_t e) const;
   };
@@ -117,7 +121,7 @@ namespace cocoa::dem
 
   template <class Law>
   template <bool Rot, bool Periodic, bool Rolling>
-  void
+  std::uint32_t
   ForceField<Law>::pairs(Particles &p, NeighbourList &nl, const Domain &d,
                          double dt, std::size_t b, std::size_t e) const
   {
@@ -145,7 +149,8 @@ namespace cocoa::dem
     alignas(64) double     cx[chunk], cy[chunk], cz[chunk], cr2[chunk];
     alignas(64) std::int32_t touch[chunk];
     std::uint32_t          ck[chunk];
-    const std::uint32_t    s_end = nl.begin[e];
+    const std::uint32_t    s_end    = nl.begin[e];
+    std::uint32_t          contacts = 0;
     for (std::uint32_t s0 = nl.begin[b]; s0 < s_end; s0 += chunk)
       {
         const unsigned int n = std::min(s_end - s0, chunk);
@@ -179,6 +184,7 @@ namespace cocoa::dem
             const Vec3 h  = hist[s0 + k];
             hist[s0 + k] = {c ? h.x : 0.0, c ? h.y : 0.0, c ? h.z : 0.0};
           }
+        contacts += m;
         for (unsigned int q = 0; q < m; ++q)
           {
             const unsigned int  k = ck[q];
@@ -233,6 +239,7 @@ namespace cocoa::dem
             ++nc[j];
           }
       }
+    return contacts;
   }
 
   template <class Law>
@@ -278,18 +285,55 @@ namespace cocoa::dem
   template <class Law>
   void
   ForceField<Law>::add_pair_forces(Particles &p, NeighbourList &nl,
-                                   const Domain &d, double dt) const
+                                   const Domain &d, double dt, int nt,
+                                   int id) const
   {
+    // Thread id takes a contiguous run of each colour's units (the units go
+    // up the bed layer by layer) with about 1/nt of the colour's work: each
+    // thread works in about the same slab of the bed in every colour and in
+    // the half steps (NeighbourList::share), so most of the data it writes
+    // stays in its own core's cache. Which thread computes a unit does not
+    // change any result. (Bench box, two threads: units handed out
+    // dynamically 27.7 M particle-steps/s, slabs by list pairs 35.5, by
+    // pairs and contacts 36.)
+    const std::uint32_t *pb = nl.begin.data();
+    // work of a unit: its list pairs plus 4 times its contacts at the last
+    // evaluation (a contact costs about 4 times a pair's check)
+    auto work = [&](std::uint32_t u) -> std::uint64_t {
+      return pb[nl.units[u].second] - pb[nl.units[u].first] +
+             4 * std::uint64_t(nl.unit_contacts[u]);
+    };
+#pragma omp single
+    {
+      nl.unit_thread.resize(nl.units.size());
+      for (int c = 0; c < 4; ++c)
+        {
+          const std::uint32_t ub = nl.colour_begin[c], ue = nl.colour_begin[c + 1];
+          std::uint64_t       total = 0;
+          for (std::uint32_t u = ub; u < ue; ++u)
+            total += work(u);
+          std::uint64_t below = 0; // work of the units before u
+          for (std::uint32_t u = ub; u < ue; ++u)
+            {
+              // the unit goes to the thread whose share holds its middle
+              const std::uint64_t wu = work(u), mid2 = 2 * below + wu;
+              below += wu;
+              nl.unit_thread[u] = static_cast<std::uint16_t>(
+                total ? std::min<std::uint64_t>(nt - 1, std::uint64_t(nt) * mid2 / (2 * total)) : 0);
+            }
+        }
+    } // (the barrier of single: nothing is written before all is shared out)
     auto run = [&](auto rot, auto periodic, auto rolling) {
       for (int c = 0; c < 4; ++c)
         {
-          const long b = nl.colour_begin[c], e = nl.colour_begin[c + 1];
+          for (std::uint32_t u = nl.colour_begin[c]; u < nl.colour_begin[c + 1]; ++u)
+            if (nl.unit_thread[u] == id)
+              nl.unit_contacts[u] =
+                pairs<decltype(rot)::value, decltype(periodic)::value,
+                      decltype(rolling)::value>(p, nl, d, dt, nl.units[u].first,
+                                                nl.units[u].second);
           // The barrier at the end of each colour keeps the colours apart.
-#pragma omp for schedule(dynamic, 1)
-          for (long u = b; u < e; ++u)
-            pairs<decltype(rot)::value, decltype(periodic)::value,
-                  decltype(rolling)::value>(p, nl, d, dt, nl.units[u].first,
-                                            nl.units[u].second);
+#pragma omp barrier
         }
     };
     using T = std::true_type;
@@ -331,7 +375,7 @@ namespace cocoa::dem
                 wall_contact<false>(p, i, walls, nw, dt);
             }
         }
-      add_pair_forces(p, nl, d, dt);
+      add_pair_forces(p, nl, d, dt, omp_get_num_threads(), omp_get_thread_num());
     }
   }
 } // namespace cocoa::dem

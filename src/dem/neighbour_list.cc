@@ -301,6 +301,9 @@ namespace cocoa::dem
         neighbour.resize(begin[n]);
         owner.resize(begin[n]);
         history.assign(begin[n], Vec3{});
+        unit_contacts.resize(units.size());
+        for (std::size_t u = 0; u < units.size(); ++u)
+          unit_contacts[u] = (begin[units[u].second] - begin[units[u].first]) / 2;
       }
       std::copy(mine.begin(), mine.end(), neighbour.begin() + begin[b]);
       for (long i = b; i < e; ++i)
@@ -333,5 +336,23 @@ namespace cocoa::dem
     for (long i = 0; i < nl; ++i)
       x_at_build[i] = {p.xr[i].x, p.xr[i].y, p.xr[i].z};
     ++builds;
+  }
+
+  std::pair<std::size_t, std::size_t>
+  NeighbourList::share(std::size_t n, int nt, int id) const
+  {
+    auto cut = [&](int t) -> std::size_t {
+      if (t <= 0)
+        return 0;
+      if (t >= nt)
+        return n;
+      if (layer_begin.empty() || layer_begin.back() > n)
+        return n * static_cast<std::size_t>(t) / static_cast<std::size_t>(nt);
+      const std::size_t target = static_cast<std::size_t>(layer_begin.back()) *
+                                 static_cast<std::size_t>(t) /
+                                 static_cast<std::size_t>(nt);
+      return *std::lower_bound(layer_begin.begin(), layer_begin.end(), target);
+    };
+    return {cut(id), cut(id + 1)};
   }
 } // namespace cocoa::dem

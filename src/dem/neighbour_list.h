@@ -58,6 +58,19 @@ namespace cocoa::dem
     std::vector<std::pair<std::uint32_t, std::uint32_t>> units;
     /// Units of colour c: units[colour_begin[c] .. colour_begin[c+1]), c < 4.
     std::array<std::uint32_t, 5> colour_begin{};
+    /// Contacts of each unit at the last force evaluation (what the force
+    /// loop shares the units out by; half the unit's pairs after a build).
+    std::vector<std::uint32_t> unit_contacts;
+    /// The thread that computes each unit in the current force evaluation.
+    std::vector<std::uint16_t> unit_thread;
+
+    /// The grains [first, second) of thread @p id of @p nt (of @p n grains):
+    /// whole z-layers, about equal numbers of listed grains; the last thread
+    /// also takes the unlisted grains. A thread computes the pair forces of
+    /// the units starting in its share and moves the grains of its share, so
+    /// that most of the data a thread writes stays in its own core's cache.
+    std::pair<std::size_t, std::size_t>
+    share(std::size_t n, int nt, int id) const;
 
     /// Bytes held by the list, its springs and the build reference.
     std::size_t
@@ -65,7 +78,8 @@ namespace cocoa::dem
     {
       return begin.capacity() * 4 + neighbour.capacity() * 4 + owner.capacity() * 4 +
              history.capacity() * sizeof(Vec3) + layer_begin.capacity() * 4 +
-             units.capacity() * 8 +
+             units.capacity() * 8 + unit_contacts.capacity() * 4 +
+             unit_thread.capacity() * 2 +
              x_at_build.capacity() * sizeof(Vec3) + found_bytes();
     }
 

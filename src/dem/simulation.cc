@@ -270,13 +270,12 @@ namespace cocoa::dem
                            const std::function<void(Simulation &)> &after_step)
   {
     // One parallel region for many steps: the threads go through the phases
-    // of a step together (their own static share of the grains for the two
-    // half steps, the work units for the pair forces, barriers between, the
-    // serial parts in `single`). The region is left only to rebuild the
+    // of a step together (each its own slab of the bed, NeighbourList::share,
+    // in the two half steps and the units of about the same slab in the pair
+    // forces; barriers between, the serial parts in `single`). The region is left only to rebuild the
     // neighbour list (mid-step, after the drift) and when the n steps are
     // done. The half steps are separate functions (drift_range, kick_range)
     // so that they compile as plain loops.
-    const long np = static_cast<long>(particles.size());
     // Shared by the threads of the region.
     unsigned long      k        = 0;     // steps completed
     bool               mid_step = false; // re-entering after a rebuild
@@ -289,8 +288,10 @@ namespace cocoa::dem
       {
 #pragma omp parallel
         {
-          const long nt = omp_get_num_threads(), id = omp_get_thread_num();
-          const long b = np * id / nt, e = np * (id + 1) / nt;
+          const auto share = list.share(particles.size(), omp_get_num_threads(),
+                                        omp_get_thread_num());
+          const long b = static_cast<long>(share.first),
+                     e = static_cast<long>(share.second);
           while (true)
             {
               if (!mid_step)
@@ -337,7 +338,8 @@ namespace cocoa::dem
 #pragma omp single
                   mid_step = false;
                 }
-              ff.add_pair_forces(particles, list, settings.domain, settings.dt);
+              ff.add_pair_forces(particles, list, settings.domain, settings.dt,
+                                 omp_get_num_threads(), omp_get_thread_num());
               const int fr = kick_range(b, e, t, h + settings.launch_height);
               if (fr)
                 {

@@ -294,8 +294,8 @@ namespace cocoa::dem
     // the half steps (NeighbourList::share), so most of the data it writes
     // stays in its own core's cache. Which thread computes a unit does not
     // change any result. (Bench box, two threads: units handed out
-    // dynamically 27.7 M particle-steps/s, slabs by list pairs 35.5, by
-    // pairs and contacts 36.)
+    // dynamically 27.7 M particle-steps/s, slabs by list pairs 35.7, by
+    // pairs and contacts 36.7.)
     const std::uint32_t *pb = nl.begin.data();
     // work of a unit: its list pairs plus 4 times its contacts at the last
     // evaluation (a contact costs about 4 times a pair's check)

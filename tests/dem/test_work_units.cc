@@ -2,13 +2,15 @@
 // force evaluation race-free and independent of the thread count: they must
 // cover every grain of the list exactly once, and within one colour no two
 // units may write to the same grain (a unit writes to its own grains and to
-// all their list neighbours). Checked on random beds in periodic boxes of
+// all their list neighbours). Also the pairs' owners and the threads' shares
+// of the grains (NeighbourList::share: contiguous, complete, whole layers). Checked on random beds in periodic boxes of
 // 3 to 40 cells across, closed boxes, and an open domain.
 #include "dem/neighbour_list.h"
 #include "dem/random.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -43,6 +45,32 @@ namespace
         ++covered[i];
     for (std::size_t i = 0; i < n_active; ++i)
       ASSERT_EQ(covered[i], 1) << what << ": grain " << i;
+    // The owner of each pair is the grain whose pairs it lies in.
+    ASSERT_EQ(nl.owner.size(), nl.neighbour.size()) << what;
+    for (std::size_t i = 0; i + 1 < nl.begin.size(); ++i)
+      for (std::uint32_t s = nl.begin[i]; s < nl.begin[i + 1]; ++s)
+        ASSERT_EQ(nl.owner[s], i) << what << ": pair " << s;
+    // The threads' shares of the grains: for 1-5 threads, contiguous,
+    // covering all grains once, cut at layer boundaries.
+    for (int nt = 1; nt <= 5; ++nt)
+      {
+        std::size_t next = 0;
+        for (int id = 0; id < nt; ++id)
+          {
+            const auto sh = nl.share(p.size(), nt, id);
+            ASSERT_EQ(sh.first, next) << what << ": " << nt << " threads, thread " << id;
+            ASSERT_LE(sh.first, sh.second) << what;
+            if (id + 1 < nt)
+              {
+                ASSERT_TRUE(std::binary_search(nl.layer_begin.begin(),
+                                               nl.layer_begin.end(), sh.second))
+                  << what << ": share of thread " << id << " of " << nt
+                  << " ends inside a layer";
+              }
+            next = sh.second;
+          }
+        ASSERT_EQ(next, p.size()) << what << ": " << nt << " threads";
+      }
     // Disjoint write sets within each colour.
     for (int c = 0; c < 4; ++c)
       {

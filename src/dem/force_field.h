@@ -14,8 +14,8 @@
 // contributions in an order that does not depend on the number of threads.
 //
 // Threads: call add_pair_forces() from every thread of a parallel region,
-// each with its share of the grains (it ends with a barrier), or outside one
-// with all grains. compute() opens its own region.
+// each with the team size and its thread number (it ends with a barrier), or
+// outside one with 1 and 0. compute() opens its own region.
 #pragma once
 
 #include "dem/contact_settings.h"
@@ -153,11 +153,11 @@ namespace cocoa::dem
     std::uint32_t          contacts = 0;
     for (std::uint32_t s0 = nl.begin[b]; s0 < s_end; s0 += chunk)
       {
-        const unsigned int n = std::min(s_end - s0, chunk);
+        const unsigned int nk = std::min(s_end - s0, chunk);
         // separations and "in contact" (vectorised: gathers of the two
         // grains' positions)
 #pragma omp simd
-        for (unsigned int k = 0; k < n; ++k)
+        for (unsigned int k = 0; k < nk; ++k)
           {
             const std::uint32_t i = own[s0 + k], j = nb[s0 + k];
             double dx = xr[i].x - xr[j].x, dy = xr[i].y - xr[j].y;
@@ -176,7 +176,7 @@ namespace cocoa::dem
           }
         // the pairs in contact, compacted; the spring of the others is zero
         unsigned int m = 0;
-        for (unsigned int k = 0; k < n; ++k)
+        for (unsigned int k = 0; k < nk; ++k)
           {
             const bool c = touch[k];
             ck[m]        = k;

@@ -66,9 +66,10 @@ namespace cocoa::dem
 
     /// The grains [first, second) of thread @p id of @p nt (of @p n grains):
     /// whole z-layers, about equal numbers of listed grains; the last thread
-    /// also takes the unlisted grains. A thread computes the pair forces of
-    /// the units starting in its share and moves the grains of its share, so
-    /// that most of the data a thread writes stays in its own core's cache.
+    /// also takes the unlisted grains. A thread moves the grains of its
+    /// share; ForceField::add_pair_forces shares out the pair units in about
+    /// the same slabs, so that most of the data a thread writes stays in its
+    /// own core's cache.
     std::pair<std::size_t, std::size_t>
     share(std::size_t n, int nt, int id) const;
 

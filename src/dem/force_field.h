@@ -298,7 +298,8 @@ namespace cocoa::dem
     // pairs and contacts 36.7.)
     const std::uint32_t *pb = nl.begin.data();
     // work of a unit: its list pairs plus 4 times its contacts at the last
-    // evaluation (a contact costs about 4 times a pair's check)
+    // evaluation (a contact costs several times a pair's check; 4 ran faster
+    // than 8 on the bench box, other weights were not tried)
     auto work = [&](std::uint32_t u) -> std::uint64_t {
       return pb[nl.units[u].second] - pb[nl.units[u].first] +
              4 * std::uint64_t(nl.unit_contacts[u]);

@@ -274,8 +274,8 @@ namespace cocoa::dem
     // in the two half steps and the units of about the same slab in the pair
     // forces; barriers between, the serial parts in `single`). The region is
     // left only to rebuild the neighbour list (mid-step, after the drift) and
-    // when the n steps are done. The half steps are separate functions (drift_range, kick_range)
-    // so that they compile as plain loops.
+    // when the n steps are done. The half steps are separate functions
+    // (drift_range, kick_range) so that they compile as plain loops.
     // Shared by the threads of the region.
     unsigned long      k        = 0;     // steps completed
     bool               mid_step = false; // re-entering after a rebuild

@@ -3,8 +3,9 @@
 // cover every grain of the list exactly once, and within one colour no two
 // units may write to the same grain (a unit writes to its own grains and to
 // all their list neighbours). Also the pairs' owners and the threads' shares
-// of the grains (NeighbourList::share: contiguous, complete, whole layers). Checked on random beds in periodic boxes of
-// 3 to 40 cells across, closed boxes, and an open domain.
+// of the grains (NeighbourList::share: contiguous, complete, whole layers).
+// Checked on random beds in periodic boxes of 3 to 40 cells across, closed
+// boxes, and an open domain.
 #include "dem/neighbour_list.h"
 #include "dem/random.h"
 

@@ -8,24 +8,28 @@
 // |F_t| > mu F_n the force is cut to mu F_n and the spring set to match
 // (Coulomb sliding). Normal forces never attract (F_n >= 0).
 //
-// Determinism: each pair (i, j > i) is computed once, in the conflict-free
-// work units of the neighbour list (four colours, one after the other; the
-// units of a colour touch disjoint grains). Every grain receives its
-// contributions in an order that does not depend on the number of threads.
+// Determinism: each pair (i, j > i) is computed once, in the work units of
+// the neighbour list (four colours; the units of a colour touch disjoint
+// grains, and a unit waits for the earlier-colour units that touch its
+// grains). Every grain receives its contributions in colour order, then list
+// order, whatever the number of threads.
 //
-// Threads: call add_pair_forces() from every thread of a parallel region,
-// each with the team size and its thread number (it ends with a barrier), or
-// outside one with 1 and 0. compute() opens its own region.
+// Threads: NeighbourList::plan_units(nt) first (one thread), then
+// add_pair_forces() from every thread of a parallel region, each with the
+// team size and its thread number (it ends with a barrier), or outside one
+// with 1 and 0. compute() opens its own region and plans itself.
 #pragma once
 
 #include "dem/contact_settings.h"
 #include "dem/domain.h"
+#include "dem/load_balance.h"
 #include "dem/neighbour_list.h"
 #include "dem/particles.h"
 
 #include <omp.h>
 
 #include <algorithm>
+#include <cassert>
 #include <type_traits>
 #include <cmath>
 
@@ -77,9 +81,9 @@ namespace cocoa::dem
     }
 
   private:
-    /// The pairs of grains [b, e); returns the number of contacts.
+    /// The pairs of grains [b, e).
     template <bool Rot, bool Periodic, bool Rolling>
-    std::uint32_t
+    void
     pairs(Particles &p, NeighbourList &nl, const Domain &d, double dt,
           std::size_t b, std::size_t e) const;
   };
@@ -121,7 +125,7 @@ namespace cocoa::dem
 
   template <class Law>
   template <bool Rot, bool Periodic, bool Rolling>
-  std::uint32_t
+  void
   ForceField<Law>::pairs(Particles &p, NeighbourList &nl, const Domain &d,
                          double dt, std::size_t b, std::size_t e) const
   {
@@ -150,7 +154,6 @@ namespace cocoa::dem
     alignas(64) std::int32_t touch[chunk];
     std::uint32_t          ck[chunk];
     const std::uint32_t    s_end    = nl.begin[e];
-    std::uint32_t          contacts = 0;
     for (std::uint32_t s0 = nl.begin[b]; s0 < s_end; s0 += chunk)
       {
         const unsigned int nk = std::min(s_end - s0, chunk);
@@ -184,7 +187,6 @@ namespace cocoa::dem
             const Vec3 h  = hist[s0 + k];
             hist[s0 + k] = {c ? h.x : 0.0, c ? h.y : 0.0, c ? h.z : 0.0};
           }
-        contacts += m;
         for (unsigned int q = 0; q < m; ++q)
           {
             const unsigned int  k = ck[q];
@@ -239,7 +241,6 @@ namespace cocoa::dem
             ++nc[j];
           }
       }
-    return contacts;
   }
 
   template <class Law>
@@ -288,54 +289,33 @@ namespace cocoa::dem
                                    const Domain &d, double dt, int nt,
                                    int id) const
   {
-    // Thread id takes a contiguous run of each colour's units (the units go
-    // up the bed layer by layer) with about 1/nt of the colour's work: each
-    // thread works in about the same slab of the bed in every colour and in
-    // the half steps (NeighbourList::share), so most of the data it writes
-    // stays in its own core's cache. Which thread computes a unit does not
-    // change any result. (Bench box, two threads: units handed out
-    // dynamically 27.7 M particle-steps/s, slabs by list pairs 35.7, by
-    // pairs and contacts 36.7.)
-    const std::uint32_t *pb = nl.begin.data();
-    // work of a unit: its list pairs plus 4 times its contacts at the last
-    // evaluation (a contact costs several times a pair's check; 4 ran faster
-    // than 8 on the bench box, other weights were not tried)
-    auto work = [&](std::uint32_t u) -> std::uint64_t {
-      return pb[nl.units[u].second] - pb[nl.units[u].first] +
-             4 * std::uint64_t(nl.unit_contacts[u]);
-    };
-#pragma omp single
-    {
-      nl.unit_thread.resize(nl.units.size());
-      for (int c = 0; c < 4; ++c)
-        {
-          const std::uint32_t ub = nl.colour_begin[c], ue = nl.colour_begin[c + 1];
-          std::uint64_t       total = 0;
-          for (std::uint32_t u = ub; u < ue; ++u)
-            total += work(u);
-          std::uint64_t below = 0; // work of the units before u
-          for (std::uint32_t u = ub; u < ue; ++u)
-            {
-              // the unit goes to the thread whose share holds its middle
-              const std::uint64_t wu = work(u), mid2 = 2 * below + wu;
-              below += wu;
-              nl.unit_thread[u] = static_cast<std::uint16_t>(
-                total ? std::min<std::uint64_t>(nt - 1, std::uint64_t(nt) * mid2 / (2 * total)) : 0);
-            }
-        }
-    } // (the barrier of single: nothing is written before all is shared out)
+    // Thread id runs its units (NeighbourList::plan_units: a contiguous run
+    // of each colour) in colour order. Before a unit it waits only for the
+    // units of earlier colours that write the same grains and belong to
+    // another thread (a flag per unit, set when the unit is done): no
+    // barrier between colours, and each grain receives its contributions in
+    // the order of a one-thread run. Each unit is timed for the next plan.
+    assert(nl.planned_threads == nt);
+    (void)nt;
+    const std::uint32_t        epoch = nl.epoch;
+    const std::uint16_t *      owner = nl.unit_thread.data();
+    std::uint32_t *            done  = nl.unit_done.data();
     auto run = [&](auto rot, auto periodic, auto rolling) {
-      for (int c = 0; c < 4; ++c)
+      for (std::uint32_t o = nl.order_begin[id]; o < nl.order_begin[id + 1]; ++o)
         {
-          for (std::uint32_t u = nl.colour_begin[c]; u < nl.colour_begin[c + 1]; ++u)
-            if (nl.unit_thread[u] == id)
-              nl.unit_contacts[u] =
-                pairs<decltype(rot)::value, decltype(periodic)::value,
-                      decltype(rolling)::value>(p, nl, d, dt, nl.units[u].first,
-                                                nl.units[u].second);
-          // The barrier at the end of each colour keeps the colours apart.
-#pragma omp barrier
+          const std::uint32_t u = nl.order[o];
+          for (std::uint32_t q = nl.pred_begin[u]; q < nl.pred_begin[u + 1]; ++q)
+            if (owner[nl.pred[q]] != id)
+              wait_for_flag(done + nl.pred[q], epoch);
+          const std::uint64_t t0 = cycle_count();
+          pairs<decltype(rot)::value, decltype(periodic)::value,
+                decltype(rolling)::value>(p, nl, d, dt, nl.units[u].first,
+                                          nl.units[u].second);
+          nl.unit_spent[u] = cycle_count() - t0;
+          __atomic_store_n(done + u, epoch, __ATOMIC_RELEASE);
         }
+      // every force is complete after this
+#pragma omp barrier
     };
     using T = std::true_type;
     using F = std::false_type;
@@ -362,6 +342,8 @@ namespace cocoa::dem
     const unsigned int nw = d.n_walls();
 #pragma omp parallel
     {
+#pragma omp single
+      nl.plan_units(omp_get_num_threads());
 #pragma omp for schedule(static)
       for (long i = 0; i < n; ++i)
         {

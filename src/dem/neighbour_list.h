@@ -13,9 +13,12 @@
 // (eight in practice).
 // A unit writes only to layers k, k + 1 and rows y_b - 1 .. y_e, so the units
 // of one of the four colours (parity of k, parity of the row block) touch
-// disjoint grains and run in parallel; the colours run one after the other.
-// The units depend on the grid only, never on the number of threads, so each
-// grain receives its contributions in the same order for any thread count.
+// disjoint grains and can run in parallel.
+// The units depend on the grid only, never on the number of threads. A
+// thread runs its units in colour order and, before each, waits only for the
+// earlier-colour units of other threads that write the same grains (`pred`,
+// a flag per unit): there is no barrier between colours, and each grain
+// still receives its contributions in the same order for any thread count.
 #pragma once
 
 #include "dem/domain.h"
@@ -58,20 +61,35 @@ namespace cocoa::dem
     std::vector<std::pair<std::uint32_t, std::uint32_t>> units;
     /// Units of colour c: units[colour_begin[c] .. colour_begin[c+1]), c < 4.
     std::array<std::uint32_t, 5> colour_begin{};
-    /// Contacts of each unit at the last force evaluation (what the force
-    /// loop shares the units out by; half the unit's pairs after a build).
-    std::vector<std::uint32_t> unit_contacts;
-    /// The thread that computes each unit in the current force evaluation.
-    std::vector<std::uint16_t> unit_thread;
+    /// The units in the order of their place in the bed (layer, row block).
+    std::vector<std::uint32_t> by_place;
+    /// Units that must be done before unit u runs, because they write some
+    /// of the grains u writes and come earlier in colour order:
+    /// pred[pred_begin[u] .. pred_begin[u+1]) (units of adjacent layers and
+    /// row blocks in earlier colours).
+    std::vector<std::uint32_t> pred_begin, pred;
 
-    /// The grains [first, second) of thread @p id of @p nt (of @p n grains):
-    /// whole z-layers, about equal numbers of listed grains; the last thread
-    /// also takes the unlisted grains. A thread moves the grains of its
-    /// share; ForceField::add_pair_forces shares out the pair units in about
-    /// the same slabs, so that most of the data a thread writes stays in its
-    /// own core's cache.
-    std::pair<std::size_t, std::size_t>
-    share(std::size_t n, int nt, int id) const;
+    /// Share the units out among @p nt threads for the next force
+    /// evaluation (one thread, between evaluations): each thread gets a
+    /// contiguous run of the units by place (a slab of the bed) with about
+    /// 1/nt of their cost, measured in the evaluations since the last call
+    /// (before any measurement: the units' list pairs).
+    void
+    plan_units(int nt);
+    /// The thread that computes each unit in the current evaluation.
+    std::vector<std::uint16_t> unit_thread;
+    /// The units of thread t in the order it runs them:
+    /// order[order_begin[t] .. order_begin[t+1]).
+    std::vector<std::uint32_t> order_begin, order;
+    /// Time spent on each unit in the current evaluation (cycle_count()
+    /// ticks, written by the thread that ran it).
+    std::vector<std::uint64_t> unit_spent;
+    /// unit_done[u] == epoch once unit u is done in the current evaluation
+    /// (plan_units() starts a new epoch).
+    std::vector<std::uint32_t> unit_done;
+    std::uint32_t              epoch = 0;
+    /// Team size of the last plan_units().
+    int planned_threads = 0;
 
     /// Bytes held by the list, its springs and the build reference.
     std::size_t
@@ -79,8 +97,10 @@ namespace cocoa::dem
     {
       return begin.capacity() * 4 + neighbour.capacity() * 4 + owner.capacity() * 4 +
              history.capacity() * sizeof(Vec3) + layer_begin.capacity() * 4 +
-             units.capacity() * 8 + unit_contacts.capacity() * 4 +
-             unit_thread.capacity() * 2 +
+             units.capacity() * 8 + by_place.capacity() * 4 +
+             pred_begin.capacity() * 4 + pred.capacity() * 4 +
+             unit_thread.capacity() * 2 + order.capacity() * 4 + unit_spent.capacity() * 8 +
+             unit_done.capacity() * 4 + unit_cost.capacity() * 8 +
              x_at_build.capacity() * sizeof(Vec3) + found_bytes();
     }
 
@@ -115,6 +135,10 @@ namespace cocoa::dem
     double skin_;
     double cell_;
     std::vector<Vec3> x_at_build;
+    /// Cost of each unit: averaged unit_spent, or its list pairs before the
+    /// first measurement (cost_measured false).
+    std::vector<double> unit_cost;
+    bool                cost_measured = false;
     unsigned long     builds = 0;
     /// Per-thread neighbour buffers of build(), kept for their capacity.
     std::vector<std::vector<std::uint32_t>> found;

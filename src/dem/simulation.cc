@@ -162,13 +162,19 @@ namespace cocoa::dem
   {
     // Walls first, then pairs: the same order as the fused step below.
     if (rebuild_requested || list.needs_rebuild(particles))
-      {
-        update_ballistic();
-        list.build(particles, settings.domain);
-        rebuild_requested = false;
-      }
+      rebuild();
     update_walls(time());
     ff.compute(particles, list, settings.domain, walls.data(), settings.dt);
+  }
+
+  void
+  Simulation::rebuild()
+  {
+    update_ballistic();
+    list.build(particles, settings.domain);
+    rebuild_requested = false;
+    drift_share.set_segments(list.layer_begin, particles.size());
+    kick_share.set_segments(list.layer_begin, particles.size());
   }
 
   void
@@ -270,11 +276,16 @@ namespace cocoa::dem
                            const std::function<void(Simulation &)> &after_step)
   {
     // One parallel region for many steps: the threads go through the phases
-    // of a step together (each its own slab of the bed, NeighbourList::share,
-    // in the two half steps and the units of about the same slab in the pair
-    // forces; barriers between, the serial parts in `single`). The region is
-    // left only to rebuild the neighbour list (mid-step, after the drift) and
-    // when the n steps are done. The half steps are separate functions
+    // of a step together, with four barriers per step: after the drift (the
+    // skin check decides on a rebuild), after the pair forces, after the
+    // second half kick, and that of the `single` which ends one step and
+    // starts the next (the callback, the clock, the floor and the threads'
+    // shares). Each thread moves its own contiguous range of grains in each
+    // half step (drift_share, kick_share: cut by measured cost) and runs
+    // about the same slab's pair units (NeighbourList::plan_units), so most
+    // of the data it writes stays in its own core's cache. The region is
+    // left only to rebuild the neighbour list (mid-step, after the drift)
+    // and when the n steps are done. The half steps are separate functions
     // (drift_range, kick_range) so that they compile as plain loops.
     // Shared by the threads of the region.
     unsigned long      k        = 0;     // steps completed
@@ -284,39 +295,60 @@ namespace cocoa::dem
     int                moved = 0, fresh = 0;
     bool               stop = false, build = false;
     std::exception_ptr error;
+    // The serial start of a step (in a `single`).
+    auto begin_step = [&](int nt) {
+      ++step_;
+      t = time();
+      try
+        {
+          h  = floor ? floor->displacement(t) : 0;
+          vh = floor ? floor->velocity(t) : 0;
+          update_walls(t);
+        }
+      catch (...)
+        {
+          // An exception must not leave the region: keep it, stop, and
+          // throw it after the region.
+          error = std::current_exception();
+          stop  = true;
+        }
+      check = list.reference().size() == particles.size();
+      moved = !check;
+      fresh = 0;
+      drift_share.plan(nt);
+      kick_share.plan(nt);
+      list.plan_units(nt);
+    };
+    if (drift_share.size() != particles.size())
+      {
+        drift_share.set_segments(list.layer_begin, particles.size());
+        kick_share.set_segments(list.layer_begin, particles.size());
+      }
     while (k < n && !stop)
       {
 #pragma omp parallel
         {
-          const auto share = list.share(particles.size(), omp_get_num_threads(),
-                                        omp_get_thread_num());
-          const long b = static_cast<long>(share.first),
-                     e = static_cast<long>(share.second);
-          while (true)
-            {
-              if (!mid_step)
-                {
+          const int nt = omp_get_num_threads(), id = omp_get_thread_num();
 #pragma omp single
-                  {
-                    ++step_;
-                    t = time();
-                    try
-                      {
-                        h  = floor ? floor->displacement(t) : 0;
-                        vh = floor ? floor->velocity(t) : 0;
-                        update_walls(t);
-                      }
-                    catch (...)
-                      {
-                        error = std::current_exception();
-                        stop  = true;
-                      }
-                    check = list.reference().size() == particles.size();
-                    moved = !check;
-                  }
-                  if (stop)
-                    break;
-                  const int m = drift_range(ff, b, e, h, vh, check);
+          {
+            if (mid_step)
+              {
+                // the list changed: new cuts and a new plan of its units
+                drift_share.plan(nt);
+                kick_share.plan(nt);
+                list.plan_units(nt);
+              }
+            else
+              begin_step(nt);
+          }
+          bool resume = mid_step; // (not written in the region)
+          while (!stop)
+            {
+              if (!resume)
+                {
+                  const int m = drift_share.run(id, [&](long b, long e) {
+                    return drift_range(ff, b, e, h, vh, check);
+                  });
                   if (m)
                     {
 #pragma omp atomic update
@@ -332,15 +364,12 @@ namespace cocoa::dem
                       break;
                     }
                 }
-              else
-                {
-#pragma omp barrier
-#pragma omp single
-                  mid_step = false;
-                }
+              resume = false;
               ff.add_pair_forces(particles, list, settings.domain, settings.dt,
-                                 omp_get_num_threads(), omp_get_thread_num());
-              const int fr = kick_range(b, e, t, h + settings.launch_height);
+                                 nt, id);
+              const int fr = kick_share.run(id, [&](long b, long e) {
+                return kick_range(b, e, t, h + settings.launch_height);
+              });
               if (fr)
                 {
 #pragma omp atomic update
@@ -350,10 +379,7 @@ namespace cocoa::dem
 #pragma omp single
               {
                 any_fresh = fresh != 0;
-                fresh     = 0;
                 ++k;
-                // An exception must not leave the region: keep it, stop, and
-                // throw it after the region.
                 if (after_step)
                   try
                     {
@@ -364,21 +390,22 @@ namespace cocoa::dem
                       error = std::current_exception();
                       stop  = true;
                     }
+                if (k < n && !stop)
+                  begin_step(nt);
               }
               // (the barrier of `single`: every thread sees k and stop)
-              if (k >= n || stop)
+              if (k >= n)
                 break;
             }
         }
         if (error)
           std::rethrow_exception(error);
+        mid_step = false;
         if (build)
           {
-            update_ballistic();
-            list.build(particles, settings.domain);
-            rebuild_requested = false;
-            build             = false;
-            mid_step          = true;
+            rebuild();
+            build    = false;
+            mid_step = true;
           }
       }
   }

@@ -12,6 +12,7 @@
 #include "dem/domain.h"
 #include "dem/floor_motion.h"
 #include "dem/force_field.h"
+#include "dem/load_balance.h"
 #include "dem/neighbour_list.h"
 #include "dem/particles.h"
 
@@ -161,6 +162,8 @@ namespace cocoa::dem
     bool          forces_current    = false;
     bool          any_fresh         = false;
     std::vector<Wall> walls;
+    /// The threads' shares of the two half steps, by measured cost.
+    GrainShare drift_share, kick_share;
 
     void
     make_field();
@@ -175,6 +178,9 @@ namespace cocoa::dem
     template <class FF>
     void
     evaluate_forces(const FF &ff);
+    /// Rebuild the neighbour list and re-segment the threads' shares.
+    void
+    rebuild();
     /// First half of a step for grains [b, e): half kick, drift (glued
     /// grains follow the floor at height @p h, speed @p vh), forces reset,
     /// wall contacts; returns whether one moved more than skin/2 since the

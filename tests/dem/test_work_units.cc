@@ -2,10 +2,13 @@
 // force evaluation race-free and independent of the thread count: they must
 // cover every grain of the list exactly once, and within one colour no two
 // units may write to the same grain (a unit writes to its own grains and to
-// all their list neighbours). Also the pairs' owners and the threads' shares
-// of the grains (NeighbourList::share: contiguous, complete, whole layers).
+// all their list neighbours). Also the pairs' owners, the units each unit
+// must wait for (every earlier-colour unit that writes one of its grains),
+// the threads' plans (NeighbourList::plan_units), and the threads' shares of
+// a loop over grains by measured cost (GrainShare).
 // Checked on random beds in periodic boxes of 3 to 40 cells across, closed
 // boxes, and an open domain.
+#include "dem/load_balance.h"
 #include "dem/neighbour_list.h"
 #include "dem/random.h"
 
@@ -51,26 +54,69 @@ namespace
     for (std::size_t i = 0; i + 1 < nl.begin.size(); ++i)
       for (std::uint32_t s = nl.begin[i]; s < nl.begin[i + 1]; ++s)
         ASSERT_EQ(nl.owner[s], i) << what << ": pair " << s;
-    // The threads' shares of the grains: for 1-5 threads, contiguous,
-    // covering all grains once, cut at layer boundaries.
+    // Predecessors: whenever two units of different colours write the same
+    // grain, the later one lists the earlier one (and lists only units of
+    // earlier colours).
+    std::vector<std::vector<std::uint32_t>> writers(p.size());
+    for (std::uint32_t u = 0; u < nl.units.size(); ++u)
+      for (std::uint32_t i = nl.units[u].first; i < nl.units[u].second; ++i)
+        {
+          auto add = [&](std::uint32_t g) {
+            if (writers[g].empty() || writers[g].back() != u)
+              writers[g].push_back(u);
+          };
+          add(i);
+          for (std::uint32_t s = nl.begin[i]; s < nl.begin[i + 1]; ++s)
+            add(nl.neighbour[s]);
+        }
+    auto colour = [&](std::uint32_t u) {
+      int c = 0;
+      while (u >= nl.colour_begin[c + 1])
+        ++c;
+      return c;
+    };
+    ASSERT_EQ(nl.pred_begin.size(), nl.units.size() + 1) << what;
+    for (std::uint32_t v = 0; v < nl.units.size(); ++v)
+      for (std::uint32_t q = nl.pred_begin[v]; q < nl.pred_begin[v + 1]; ++q)
+        ASSERT_LT(colour(nl.pred[q]), colour(v)) << what << ": unit " << v;
+    for (std::size_t g = 0; g < p.size(); ++g)
+      for (std::size_t a = 0; a < writers[g].size(); ++a)
+        for (std::size_t b = 0; b < writers[g].size(); ++b)
+          {
+            const std::uint32_t u = writers[g][a], v = writers[g][b];
+            if (colour(u) >= colour(v))
+              continue;
+            const auto first = nl.pred.begin() + nl.pred_begin[v],
+                       last  = nl.pred.begin() + nl.pred_begin[v + 1];
+            ASSERT_TRUE(std::find(first, last, u) != last)
+              << what << ": units " << u << " and " << v << " both write grain "
+              << g << " but " << v << " does not wait for " << u;
+          }
+    // The plan for 1-5 threads: each unit once, in colour order per thread,
+    // each thread's units one contiguous run of the bed (by place).
     for (int nt = 1; nt <= 5; ++nt)
       {
-        std::size_t next = 0;
-        for (int id = 0; id < nt; ++id)
-          {
-            const auto sh = nl.share(p.size(), nt, id);
-            ASSERT_EQ(sh.first, next) << what << ": " << nt << " threads, thread " << id;
-            ASSERT_LE(sh.first, sh.second) << what;
-            if (id + 1 < nt)
-              {
-                ASSERT_TRUE(std::binary_search(nl.layer_begin.begin(),
-                                               nl.layer_begin.end(), sh.second))
-                  << what << ": share of thread " << id << " of " << nt
-                  << " ends inside a layer";
-              }
-            next = sh.second;
-          }
-        ASSERT_EQ(next, p.size()) << what << ": " << nt << " threads";
+        nl.plan_units(nt);
+        ASSERT_EQ(nl.order_begin.size(), std::size_t(nt) + 1) << what;
+        std::vector<int> seen(nl.units.size(), 0);
+        for (int t = 0; t < nt; ++t)
+          for (std::uint32_t o = nl.order_begin[t]; o < nl.order_begin[t + 1]; ++o)
+            {
+              const std::uint32_t u = nl.order[o];
+              ++seen[u];
+              ASSERT_EQ(nl.unit_thread[u], t) << what;
+              if (o > nl.order_begin[t])
+                {
+                  ASSERT_LE(colour(nl.order[o - 1]), colour(u))
+                    << what << ": " << nt << " threads, thread " << t
+                    << " runs a unit of an earlier colour after a later one";
+                }
+            }
+        for (std::size_t u = 0; u < nl.units.size(); ++u)
+          ASSERT_EQ(seen[u], 1) << what << ": unit " << u << ", " << nt << " threads";
+        for (std::size_t k = 1; k < nl.by_place.size(); ++k)
+          ASSERT_LE(nl.unit_thread[nl.by_place[k - 1]], nl.unit_thread[nl.by_place[k]])
+            << what << ": " << nt << " threads: a thread's units are not one run of the bed";
       }
     // Disjoint write sets within each colour.
     for (int c = 0; c < 4; ++c)
@@ -122,4 +168,57 @@ TEST(WorkUnits, ClosedBoxAndOpenDomain)
   open.open   = true;
   Particles p = bed(1.2e-2, 1.2e-2, 20000, 3, 0);
   check_units(p, open, "open domain");
+}
+
+TEST(GrainShare, CutsBalanceTheMeasuredCost)
+{
+  // 10 segments of 100 grains; a grain of segment k costs 1 + k ticks
+  // (simulated: each thread's pieces are "timed" by adding up the costs).
+  std::vector<std::uint32_t> layers;
+  for (std::uint32_t k = 0; k < 10; ++k)
+    layers.push_back(100 * k);
+  layers.push_back(1000);
+  const double total = 100 * (1 + 2 + 3 + 4 + 5 + 6 + 7 + 8 + 9 + 10);
+  for (int nt = 1; nt <= 4; ++nt)
+    {
+      GrainShare share;
+      share.set_segments(layers, 1000);
+      share.plan(nt);
+      // before any measurement: equal numbers of grains
+      for (int t = 0; t < nt; ++t)
+        EXPECT_NEAR(double(share.range(t).second - share.range(t).first), 1000.0 / nt, 1);
+      for (int step = 0; step < 3; ++step)
+        {
+          std::vector<double> cost(nt, 0.0);
+          for (int t = 0; t < nt; ++t)
+            share.run(t, [&](long b, long e) {
+              for (long i = b; i < e; ++i)
+                {
+                  const int k = static_cast<int>(i / 100);
+                  // (the time of the piece is what run() measures; burn it)
+                  cost[t] += 1 + k;
+                  volatile double x = 0;
+                  for (int q = 0; q < 200 * (1 + k); ++q)
+                    x = x + 1;
+                }
+              return 0;
+            });
+          share.plan(nt);
+        }
+      // contiguous, complete
+      EXPECT_EQ(share.range(0).first, 0u);
+      EXPECT_EQ(share.range(nt - 1).second, 1000u);
+      for (int t = 1; t < nt; ++t)
+        EXPECT_EQ(share.range(t).first, share.range(t - 1).second);
+      // each thread's cost within 10 % of the mean (timing noise allowed)
+      for (int t = 0; t < nt; ++t)
+        {
+          double c = 0;
+          for (std::size_t i = share.range(t).first; i < share.range(t).second; ++i)
+            c += 1 + static_cast<int>(i / 100);
+          EXPECT_NEAR(c, total / nt, 0.1 * total / nt)
+            << nt << " threads, thread " << t << ": grains " << share.range(t).first
+            << "-" << share.range(t).second;
+        }
+    }
 }

@@ -257,14 +257,15 @@ namespace cocoa::dem
     //    pairs of two glued grains (they never move relative to each other).
     const std::size_t n_active = layer_begin.back();
     const double      ilx = 1 / d.lx, ily = 1 / d.ly;
-    auto visit = [&](std::size_t i, auto &&emit) {
-      const auto &xi = p.xr[i];
-      const int ix = clampi(static_cast<int>(std::floor((xi.x - x0) / hx)), nx);
-      const int iy = clampi(static_cast<int>(std::floor((xi.y - y0) / hy)), ny);
-      const int iz =
-        clampi(static_cast<int>(std::floor((xi.z - zmin) / cell_)), nz);
-      const bool glued_i = p.state[i] == GrainState::glued;
-      for (int dz = 0; dz <= 1; ++dz) // j > i lies in this layer or above
+    // The neighbour cells of cell c that can hold a j > i for a grain i of
+    // c, in increasing order: in c's layer only c and the cells after it
+    // (the grains of a cell come after those of every lower cell), all nine
+    // in the layer above. Grains then come out in increasing order.
+    auto neighbour_cells = [&](std::size_t c, std::size_t *out) {
+      const int ix = static_cast<int>(c % nx), iy = static_cast<int>((c / nx) % ny),
+                iz = static_cast<int>(c / (static_cast<std::size_t>(nx) * ny));
+      int m = 0;
+      for (int dz = 0; dz <= 1; ++dz)
         {
           const int jz = iz + dz;
           if (jz >= nz)
@@ -273,24 +274,72 @@ namespace cocoa::dem
             {
               int jy = iy + dy;
               if (d.periodic)
-                jy = (jy + ny) % ny;
+                jy += jy < 0 ? ny : (jy >= ny ? -ny : 0);
               else if (jy < 0 || jy >= ny)
                 continue;
               for (int dx = -1; dx <= 1; ++dx)
                 {
                   int jx = ix + dx;
                   if (d.periodic)
-                    jx = (jx + nx) % nx;
+                    jx += jx < 0 ? nx : (jx >= nx ? -nx : 0);
                   else if (jx < 0 || jx >= nx)
                     continue;
                   const std::size_t cj =
                     (static_cast<std::size_t>(jz) * ny + jy) * nx + jx;
-                  for (std::uint32_t j = cell_start[cj]; j < cell_start[cj + 1];
-                       ++j)
+                  if (dz > 0 || cj >= c)
+                    out[m++] = cj;
+                }
+            }
+        }
+      std::sort(out, out + m); // (a periodic grid has >= 3 cells across: no repeats)
+      return m;
+    };
+    // One visit of the neighbour cells per cell: each thread lists the
+    // neighbours of its own contiguous run of cells in a buffer of its own,
+    // then copies it to its place in the list once the counts are summed.
+    const std::size_t na = n_active;
+    begin.assign(n + 1, 0);
+    found.resize(static_cast<std::size_t>(omp_get_max_threads()));
+#pragma omp parallel
+    {
+      const std::size_t nt = omp_get_num_threads(), id = omp_get_thread_num();
+      // cells [cb, ce): about equal numbers of grains
+      auto first_cell = [&](std::size_t t) -> std::size_t {
+        if (t >= nt)
+          return n_cells;
+        return std::lower_bound(cell_start.begin(), cell_start.begin() + n_cells,
+                                static_cast<std::uint32_t>(na * t / nt)) -
+               cell_start.begin();
+      };
+      const std::size_t cb = first_cell(id), ce = first_cell(id + 1);
+      const long        b = cell_start[cb], e = cell_start[ce];
+      auto &            mine = found[id];
+      std::size_t       used = 0;
+      std::size_t       cells[18];
+      for (std::size_t c = cb; c < ce; ++c)
+        {
+          const std::uint32_t g0 = cell_start[c], g1 = cell_start[c + 1];
+          if (g0 == g1)
+            continue;
+          const int   m    = neighbour_cells(c, cells);
+          std::size_t cand = 0;
+          for (int q = 0; q < m; ++q)
+            cand += cell_start[cells[q] + 1] - cell_start[cells[q]];
+          if (mine.size() < used + (g1 - g0) * cand)
+            mine.resize(std::max(2 * mine.size(), used + (g1 - g0) * cand));
+          std::uint32_t *out = mine.data();
+          for (std::uint32_t i = g0; i < g1; ++i)
+            {
+              const std::size_t s0      = used;
+              const auto &      xi      = p.xr[i];
+              const bool        glued_i = p.state[i] == GrainState::glued;
+              for (int q = 0; q < m; ++q)
+                {
+                  const std::size_t cj = cells[q];
+                  for (std::uint32_t j = cj == c ? i + 1 : cell_start[cj];
+                       j < cell_start[cj + 1]; ++j)
                     {
-                      if (j <= i || (glued_i && p.state[j] == GrainState::glued))
-                        continue;
-                      const auto &xj = p.xr[j];
+                      const auto &xj  = p.xr[j];
                       double      ddx = xi.x - xj.x, ddy = xi.y - xj.y;
                       const double ddz = xi.z - xj.z;
                       if (d.periodic)
@@ -304,35 +353,16 @@ namespace cocoa::dem
                           ddy -= d.ly * std::nearbyint(ddy * ily);
                         }
                       const double cut = xi.r + xj.r + skin_;
-                      if (ddx * ddx + ddy * ddy + ddz * ddz < cut * cut)
-                        emit(j);
+                      // no branch on the outcome (it goes either way)
+                      out[used] = j;
+                      used += (ddx * ddx + ddy * ddy + ddz * ddz < cut * cut) &
+                              !(glued_i & (p.state[j] == GrainState::glued));
                     }
                 }
+              begin[i + 1] = static_cast<std::uint32_t>(used - s0);
             }
         }
-    };
-    // One visit of the cells per grain: each thread lists the neighbours of
-    // its own contiguous share of the grains in a buffer of its own, then
-    // copies it to its place in the list once the counts are summed.
-    const long na = static_cast<long>(n_active);
-    begin.assign(n + 1, 0);
-    found.resize(static_cast<std::size_t>(omp_get_max_threads()));
-#pragma omp parallel
-    {
-      const long nt = omp_get_num_threads(), id = omp_get_thread_num();
-      const long b = na * id / nt, e = na * (id + 1) / nt;
-      auto &     mine = found[id];
-      mine.clear();
-      for (long i = b; i < e; ++i)
-        {
-          const std::size_t s0 = mine.size();
-          visit(static_cast<std::size_t>(i),
-                [&](std::uint32_t j) { mine.push_back(j); });
-          // Sorted neighbours: the pair order does not depend on the cell
-          // visiting order, and memory access goes forward.
-          std::sort(mine.begin() + s0, mine.end());
-          begin[i + 1] = static_cast<std::uint32_t>(mine.size() - s0);
-        }
+      mine.resize(used);
 #pragma omp barrier
 #pragma omp single
       {
@@ -340,7 +370,7 @@ namespace cocoa::dem
           begin[i + 1] += begin[i];
         neighbour.resize(begin[n]);
         owner.resize(begin[n]);
-        history.assign(begin[n], Vec3{});
+        history.resize(begin[n]); // (zeroed by each thread below)
         // The units' costs carry over when the grid has the same units
         // (they cover about the same grains); otherwise back to the model.
         if (units.size() != n_units_before || unit_cost.size() != units.size())
@@ -360,6 +390,7 @@ namespace cocoa::dem
         std::fill(owner.begin() + begin[i], owner.begin() + begin[i + 1],
                   static_cast<std::uint32_t>(i));
       // Install the springs carried over from the previous list.
+      std::fill(history.begin() + begin[b], history.begin() + begin[e], Vec3{});
       for (long i = b; i < e; ++i)
         {
           const std::uint32_t a = p.id[i];

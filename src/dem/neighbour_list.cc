@@ -325,8 +325,15 @@ namespace cocoa::dem
           std::size_t cand = 0;
           for (int q = 0; q < m; ++q)
             cand += cell_start[cells[q] + 1] - cell_start[cells[q]];
-          if (mine.size() < used + (g1 - g0) * cand)
-            mine.resize(std::max(2 * mine.size(), used + (g1 - g0) * cand));
+          // room for every candidate of the cell (mostly unused: the
+          // buffer grows by 1/8, so it stays close to the list's size)
+          const std::size_t need = used + (g1 - g0) * cand;
+          if (mine.size() < need)
+            {
+              if (mine.capacity() < need)
+                mine.reserve(need + need / 8);
+              mine.resize(need);
+            }
           std::uint32_t *out = mine.data();
           for (std::uint32_t i = g0; i < g1; ++i)
             {
@@ -368,9 +375,15 @@ namespace cocoa::dem
       {
         for (std::size_t i = 0; i < n; ++i)
           begin[i + 1] += begin[i];
-        neighbour.resize(begin[n]);
-        owner.resize(begin[n]);
-        history.resize(begin[n]); // (zeroed by each thread below)
+        // (grown by a sixteenth when too small: resize() alone doubles)
+        auto fit = [m = begin[n]](auto &v) {
+          if (v.capacity() < m)
+            v.reserve(m + m / 16);
+          v.resize(m);
+        };
+        fit(neighbour);
+        fit(owner);
+        fit(history); // (zeroed by each thread below)
         // The units' costs carry over when the grid has the same units
         // (they cover about the same grains); otherwise back to the model.
         if (units.size() != n_units_before || unit_cost.size() != units.size())

@@ -29,7 +29,8 @@
 #include <omp.h>
 
 #include <algorithm>
-#include <cassert>
+#include <cstdio>
+#include <cstdlib>
 #include <type_traits>
 #include <cmath>
 
@@ -290,13 +291,18 @@ namespace cocoa::dem
                                    int id) const
   {
     // Thread id runs its units (NeighbourList::plan_units: a contiguous run
-    // of each colour) in colour order. Before a unit it waits only for the
+    // of the units by place in the bed) in colour order. Before a unit it waits only for the
     // units of earlier colours that write the same grains and belong to
     // another thread (a flag per unit, set when the unit is done): no
     // barrier between colours, and each grain receives its contributions in
     // the order of a one-thread run. Each unit is timed for the next plan.
-    assert(nl.planned_threads == nt);
-    (void)nt;
+    if (nl.planned_threads != nt)
+      {
+        // (a programming error; no exception may leave a parallel region)
+        std::fprintf(stderr, "cocoa-dem: internal error: pair units planned for %d "
+                             "threads, evaluated by %d\n", nl.planned_threads, nt);
+        std::abort();
+      }
     const std::uint32_t        epoch = nl.epoch;
     const std::uint16_t *      owner = nl.unit_thread.data();
     std::uint32_t *            done  = nl.unit_done.data();

@@ -6,9 +6,9 @@
 // grain of each segment, averaged over evaluations, and cuts the grains so
 // that every thread's range costs about the same. The cost per grain is not
 // uniform: on the 22,000-grain bench box, equal numbers of grains per thread
-// left the thread of the lower half 27 % slower in both half steps (glued
-// grains and their anchors, more contacts) and the other waiting at the
-// barriers. Which thread moves a grain changes no result, so timing noise
+// left the thread of the lower half 27 % slower in both half steps, and the
+// other waiting at the barriers (the lower half holds the glued grains; the
+// cause was not measured further). Which thread moves a grain changes no result, so timing noise
 // changes only the speed.
 #pragma once
 
@@ -68,7 +68,9 @@ namespace cocoa::dem
     void
     set_segments(const std::vector<std::uint32_t> &layer_begin, std::size_t n)
     {
-      bounds.assign(layer_begin.begin(), layer_begin.end());
+      bounds.clear();
+      for (const std::uint32_t b : layer_begin) // (a stale list may hold more)
+        bounds.push_back(std::min<std::uint32_t>(b, static_cast<std::uint32_t>(n)));
       if (bounds.empty() || bounds.front() != 0)
         bounds.insert(bounds.begin(), 0);
       if (bounds.back() != n)
@@ -148,7 +150,7 @@ namespace cocoa::dem
     run(int id, F &&f)
     {
       const std::size_t b = cuts[id], e = cuts[id + 1];
-      std::vector<double> &mine = spent[id];
+      std::vector<double> &mine = spent[id]; // (plan() sized it)
       int                  r    = 0;
       std::size_t k = std::upper_bound(bounds.begin(), bounds.end(), b) - bounds.begin() - 1;
       for (std::size_t lo = b; lo < e; ++k)
@@ -162,11 +164,12 @@ namespace cocoa::dem
       return r;
     }
 
-    /// Cost per grain of each segment (measured; 0: not yet).
-    const std::vector<double> &
-    costs() const
+    /// Add @p ticks to thread @p id's time in segment @p k (what run()
+    /// does; for tests with costs that do not depend on the clock).
+    void
+    record(int id, std::size_t k, double ticks)
     {
-      return density;
+      spent[id][k] += ticks;
     }
 
   private:

@@ -172,8 +172,9 @@ TEST(WorkUnits, ClosedBoxAndOpenDomain)
 
 TEST(GrainShare, CutsBalanceTheMeasuredCost)
 {
-  // 10 segments of 100 grains; a grain of segment k costs 1 + k ticks
-  // (simulated: each thread's pieces are "timed" by adding up the costs).
+  // 10 segments of 100 grains; a grain of segment k costs 1 + k ticks. The
+  // times are recorded as run() would measure them, without a clock, so the
+  // test does not depend on the machine's load.
   std::vector<std::uint32_t> layers;
   for (std::uint32_t k = 0; k < 10; ++k)
     layers.push_back(100 * k);
@@ -189,20 +190,9 @@ TEST(GrainShare, CutsBalanceTheMeasuredCost)
         EXPECT_NEAR(double(share.range(t).second - share.range(t).first), 1000.0 / nt, 1);
       for (int step = 0; step < 3; ++step)
         {
-          std::vector<double> cost(nt, 0.0);
           for (int t = 0; t < nt; ++t)
-            share.run(t, [&](long b, long e) {
-              for (long i = b; i < e; ++i)
-                {
-                  const int k = static_cast<int>(i / 100);
-                  // (the time of the piece is what run() measures; burn it)
-                  cost[t] += 1 + k;
-                  volatile double x = 0;
-                  for (int q = 0; q < 200 * (1 + k); ++q)
-                    x = x + 1;
-                }
-              return 0;
-            });
+            for (std::size_t i = share.range(t).first; i < share.range(t).second; ++i)
+              share.record(t, i / 100, 1.0 + static_cast<double>(i / 100));
           share.plan(nt);
         }
       // contiguous, complete
@@ -210,15 +200,42 @@ TEST(GrainShare, CutsBalanceTheMeasuredCost)
       EXPECT_EQ(share.range(nt - 1).second, 1000u);
       for (int t = 1; t < nt; ++t)
         EXPECT_EQ(share.range(t).first, share.range(t - 1).second);
-      // each thread's cost within 10 % of the mean (timing noise allowed)
+      // each thread's cost within one grain's cost (at most 10) of the mean
       for (int t = 0; t < nt; ++t)
         {
           double c = 0;
           for (std::size_t i = share.range(t).first; i < share.range(t).second; ++i)
             c += 1 + static_cast<int>(i / 100);
-          EXPECT_NEAR(c, total / nt, 0.1 * total / nt)
+          EXPECT_NEAR(c, total / nt, 10)
             << nt << " threads, thread " << t << ": grains " << share.range(t).first
             << "-" << share.range(t).second;
         }
+    }
+}
+
+TEST(GrainShare, RunVisitsEachGrainOnceBySegment)
+{
+  // layers with an empty one and a tail of unlisted grains
+  const std::vector<std::uint32_t> layers{0, 30, 30, 75, 120};
+  for (int nt = 1; nt <= 4; ++nt)
+    {
+      GrainShare share;
+      share.set_segments(layers, 150);
+      share.plan(nt);
+      std::vector<int> seen(150, 0);
+      for (int t = 0; t < nt; ++t)
+        {
+          const int r = share.run(t, [&](long b, long e) {
+            // a piece never crosses a layer boundary
+            for (const std::uint32_t l : {30u, 75u, 120u})
+              EXPECT_FALSE(b < long(l) && e > long(l)) << b << "-" << e;
+            for (long i = b; i < e; ++i)
+              ++seen[i];
+            return b == 0 ? 2 : 0;
+          });
+          EXPECT_EQ(r, t == 0 ? 2 : 0); // the OR of the pieces' results
+        }
+      for (std::size_t i = 0; i < seen.size(); ++i)
+        ASSERT_EQ(seen[i], 1) << nt << " threads, grain " << i;
     }
 }

@@ -291,11 +291,12 @@ namespace cocoa::dem
                                    int id) const
   {
     // Thread id runs its units (NeighbourList::plan_units: a contiguous run
-    // of the units by place in the bed) in colour order. Before a unit it waits only for the
-    // units of earlier colours that write the same grains and belong to
-    // another thread (a flag per unit, set when the unit is done): no
-    // barrier between colours, and each grain receives its contributions in
-    // the order of a one-thread run. Each unit is timed for the next plan.
+    // of the units by place in the bed) in colour order. Before a unit it
+    // waits only for the units of earlier colours that write the same grains
+    // and belong to another thread (a flag per unit, set when the unit is
+    // done): no barrier between colours, and each grain receives its
+    // contributions in the order of a one-thread run. Each unit is timed for
+    // the next plan.
     if (nl.planned_threads != nt)
       {
         // (a programming error; no exception may leave a parallel region)

@@ -8,8 +8,9 @@
 // uniform: on the 22,000-grain bench box, equal numbers of grains per thread
 // left the thread of the lower half 27 % slower in both half steps, and the
 // other waiting at the barriers (the lower half holds the glued grains; the
-// cause was not measured further). Which thread moves a grain changes no result, so timing noise
-// changes only the speed.
+// cause was not measured further). Which thread moves a grain changes no
+// result, so timing noise changes only the speed. The pair units are shared
+// the same way (NeighbourList::plan_units).
 #pragma once
 
 #include <algorithm>

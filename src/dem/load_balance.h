@@ -6,9 +6,9 @@
 // grain of each segment, averaged over evaluations, and cuts the grains so
 // that every thread's range costs about the same. The cost per grain is not
 // uniform: on the 22,000-grain bench box, equal numbers of grains per thread
-// left the thread of the lower half 27 % slower in both half steps, and the
-// other waiting at the barriers (the lower half holds the glued grains; the
-// cause was not measured further). Which thread moves a grain changes no
+// left the thread of the lower half 26-32 % slower in both half steps, and
+// the other waiting at the barriers (the lower half holds the glued grains;
+// the cause was not measured further). Which thread moves a grain changes no
 // result, so timing noise changes only the speed. The pair units are shared
 // the same way (NeighbourList::plan_units).
 #pragma once

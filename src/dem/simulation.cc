@@ -173,8 +173,22 @@ namespace cocoa::dem
     update_ballistic();
     list.build(particles, settings.domain);
     rebuild_requested = false;
+    segment_shares();
+  }
+
+  void
+  Simulation::segment_shares()
+  {
     drift_share.set_segments(list.layer_begin, particles.size());
     kick_share.set_segments(list.layer_begin, particles.size());
+  }
+
+  void
+  Simulation::plan_shares(int nt)
+  {
+    drift_share.plan(nt);
+    kick_share.plan(nt);
+    list.plan_units(nt);
   }
 
   void
@@ -315,15 +329,10 @@ namespace cocoa::dem
       check = list.reference().size() == particles.size();
       moved = !check;
       fresh = 0;
-      drift_share.plan(nt);
-      kick_share.plan(nt);
-      list.plan_units(nt);
+      plan_shares(nt);
     };
     if (drift_share.size() != particles.size())
-      {
-        drift_share.set_segments(list.layer_begin, particles.size());
-        kick_share.set_segments(list.layer_begin, particles.size());
-      }
+      segment_shares();
     while (k < n && !stop)
       {
 #pragma omp parallel
@@ -332,12 +341,7 @@ namespace cocoa::dem
 #pragma omp single
           {
             if (mid_step)
-              {
-                // the list changed: new cuts and a new plan of its units
-                drift_share.plan(nt);
-                kick_share.plan(nt);
-                list.plan_units(nt);
-              }
+              plan_shares(nt); // the list changed: new cuts and a new plan
             else
               begin_step(nt);
           }

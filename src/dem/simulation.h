@@ -181,6 +181,13 @@ namespace cocoa::dem
     /// Rebuild the neighbour list and re-segment the threads' shares.
     void
     rebuild();
+    /// Cut the threads' half-step shares at the list's layers.
+    void
+    segment_shares();
+    /// Share the half steps and the pair units out among @p nt threads for
+    /// the next step, by the times measured since the last plan.
+    void
+    plan_shares(int nt);
     /// First half of a step for grains [b, e): half kick, drift (glued
     /// grains follow the floor at height @p h, speed @p vh), forces reset,
     /// wall contacts; returns whether one moved more than skin/2 since the

@@ -49,3 +49,56 @@ assert dbl["n_bins"] == 19, dbl["n_bins"]
 if failed:
     sys.exit("FAIL: a malformed file was not rejected with its message")
 print("ok: reader and log-ratios verified")
+
+# Issue 17: run folders with surface_history.h5 are compared over the window
+# common to both records; a peak after the shorter record's end is not seen;
+# a record with missing receivers or of another body is refused, naming it.
+import h5py
+import numpy as np
+
+
+def history(folder, t_end, radius, peak_at, n_receivers=12, drop=0):
+    os.makedirs(folder, exist_ok=True)
+    t = np.arange(0, t_end + 1e-9, 0.01)
+    th = np.linspace(0, 180, n_receivers)
+    pos = radius * np.stack([np.cos(np.radians(th)), np.sin(np.radians(th)), 0 * th], axis=1)
+    vr = np.zeros((len(t), n_receivers))
+    vr[np.argmin(np.abs(t - 0.5)), :] = 1e-3          # a pulse inside both windows
+    vr[np.argmin(np.abs(t - peak_at)), :] = 1.0       # and one that may lie outside
+    v = vr[:, :, None] * pos[None] / radius
+    with h5py.File(os.path.join(folder, "surface_history.h5"), "w") as f:
+        f["time"] = t
+        f["receivers/position"] = pos
+        f["receivers/theta_deg"] = th
+        f["receivers/depth"] = np.zeros(n_receivers)
+        for name, x in (("velocity", v), ("acceleration", v), ("displacement", v)):
+            f[name] = x[:, : n_receivers - drop]
+        for name in ("velocity", "acceleration", "displacement"):
+            f[f"radial/{name}"] = vr[:, : n_receivers - drop]
+
+
+history("h_long", 3.0, 84.0, 2.5)
+history("h_short", 2.0, 84.0, 1.9)
+r = subprocess.run([sys.executable, exe, "h_long", "h_short", "--out", "cmp_window", "--no-plot"],
+                   capture_output=True, text=True)
+print(r.stdout, r.stderr)
+w = json.load(open("cmp_window/compare.json"))
+assert r.returncode == 0 and abs(w["window_s"][1] - 2.0) < 1e-9, w.get("window_s")
+# In [0, 2 s] A's peak is the 1e-3 pulse, B's the 1.0 one: log10 ratio 3.
+assert abs(w["mean_log10_ratio_peak_vr_m_s"] - 3.0) < 1e-9, w["mean_log10_ratio_peak_vr_m_s"]
+r = subprocess.run([sys.executable, exe, "h_long", "h_short", "--out", "cmp_whole", "--no-plot",
+                    "--window", "0.6"], capture_output=True, text=True)
+w = json.load(open("cmp_whole/compare.json"))
+assert r.returncode == 0 and abs(w["mean_log10_ratio_peak_vr_m_s"]) < 1e-9, "--window 0.6"
+history("h_small_body", 2.0, 20.0, 1.0)
+history("h_missing", 2.0, 84.0, 1.0, drop=3)
+for folder, pattern in (("h_small_body", r"the bodies differ: 'h_long/surface_history.h5' .*'h_small_body/surface_history.h5'"),
+                        ("h_missing", r"'h_missing/surface_history.h5': dataset '.*' has shape .*missing receivers")):
+    r = subprocess.run([sys.executable, exe, "h_long", folder, "--out", "cmp_bad2", "--no-plot"],
+                       capture_output=True, text=True)
+    msg = (r.stdout + r.stderr).strip()
+    good_msg = r.returncode != 0 and re.search(pattern, msg)
+    print(f"{'ok  ' if good_msg else 'FAIL'} {folder}: {msg}")
+    if not good_msg:
+        sys.exit("FAIL: a mismatched history was not rejected with its message")
+print("ok: common window, --window, mismatched body and missing receivers verified")

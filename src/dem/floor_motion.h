@@ -3,6 +3,7 @@
 // displacement and velocity versus time (what the coupling stage writes).
 #pragma once
 
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -21,6 +22,21 @@ namespace cocoa::dem
     /// Largest |h'| over all times [m/s].
     virtual double
     peak_speed() const = 0;
+    /// The time after which the floor no longer moves [s] (infinite if it
+    /// never stops).
+    virtual double
+    end_time() const
+    {
+      return std::numeric_limits<double>::infinity();
+    }
+    /// The fastest upward floor speed at any time from @p t on [m/s] (>= 0;
+    /// what the bed can still be pushed to by the floor itself).
+    virtual double
+    fastest_rise_after(double t) const
+    {
+      (void)t;
+      return peak_speed();
+    }
     /// One line for the run log.
     virtual std::string
     describe() const = 0;

@@ -67,6 +67,23 @@ namespace cocoa::dem
     return m;
   }
 
+  double
+  FloorTable::end_time() const
+  {
+    return time.back();
+  }
+
+  double
+  FloorTable::fastest_rise_after(double t) const
+  {
+    // Piecewise linear: the largest value from t on is at t itself or at a
+    // later row.
+    double m = std::max(0.0, velocity(t));
+    for (auto it = std::upper_bound(time.begin(), time.end(), t); it != time.end(); ++it)
+      m = std::max(m, vel[static_cast<std::size_t>(it - time.begin())]);
+    return m;
+  }
+
   std::string
   FloorTable::describe() const
   {

@@ -25,6 +25,11 @@ namespace cocoa::dem
     velocity(double t) const override;
     double
     peak_speed() const override;
+    /// The last row's time.
+    double
+    end_time() const override;
+    double
+    fastest_rise_after(double t) const override;
     std::string
     describe() const override;
 

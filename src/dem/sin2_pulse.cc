@@ -1,5 +1,6 @@
 #include "dem/sin2_pulse.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -66,6 +67,23 @@ namespace cocoa::dem
   Sin2Pulse::peak_speed() const
   {
     return amplitude * M_PI / (2 * half_duration);
+  }
+
+  double
+  Sin2Pulse::end_time() const
+  {
+    return delay + (return_to_rest ? 2 : 1) * half_duration;
+  }
+
+  double
+  Sin2Pulse::fastest_rise_after(double t) const
+  {
+    // The rise peaks at t0 + P/2 and falls to zero at t0 + P; the return to
+    // rest moves down.
+    const double s = t - delay;
+    if (s <= 0.5 * half_duration)
+      return peak_speed();
+    return std::max(0.0, velocity(t));
   }
 
   std::string

@@ -24,6 +24,10 @@ namespace cocoa::dem
     acceleration(double t) const;
     double
     peak_speed() const override;
+    double
+    end_time() const override;
+    double
+    fastest_rise_after(double t) const override;
     std::string
     describe() const override;
 

@@ -13,6 +13,7 @@ add_library(cocoa_dem STATIC
   gravity_tree.cc
   impactor.cc
   launch_recorder.cc
+  launch_removal.cc
   neighbour_list.cc
   packing.cc
   particles.cc

@@ -188,6 +188,24 @@ namespace cocoa::dem
             "collisions in flight).");
     declare(prm, D + "Output/Progress interval", "10", P(0), "s",
             "Wall time between progress lines.");
+    // Launch removal (issue 19; doc/dem.md, "Launches recorded without flying")
+    declare(prm, D + "Launch removal/Enabled", "false", Patterns::Bool(), "-",
+            "Record a grain or a contact-connected cluster that has left the bed "
+            "(touching neither the floor, a wall nor a glued grain; rising faster "
+            "than every grain below its top and than the floor will still rise; its "
+            "lowest centre reaching the launch height under the gravity) and take it "
+            "out of the contact computation (it flies ballistically); end the run "
+            "once the floor has stopped and the bed's kinetic energy has fallen "
+            "below 'End energy fraction' of its peak ('Time/End time' is then the "
+            "latest end). false: every grain flies until 'Time/End time'.");
+    declare(prm, D + "Launch removal/Check interval", "1e-3", P(0), "s",
+            "Simulated time between two searches for clusters that left the bed "
+            "(and two tests of the end criterion).");
+    declare(prm, D + "Launch removal/End energy fraction", "1e-3", P(0, 1), "-",
+            "The run ends at the first check after the floor's motion ended at "
+            "which the kinetic energy (translation and rotation) of the grains "
+            "neither glued nor removed is at most this fraction of its largest "
+            "value at the checks before.");
     declare(prm, D + "Checkpoint/Interval", "0", P(0), "s",
             "Simulated time between checkpoints (0: none).");
     declare(prm, D + "Checkpoint/Resume", "true", Patterns::Bool(), "-",
@@ -313,6 +331,12 @@ namespace cocoa::dem
                     "must exceed 'Launch height' (grains are recorded as "
                     "launched before they fly ballistically).");
     o.progress_interval   = p.positive(D + "Output/Progress interval");
+    c.removal.enabled         = p.get_bool(D + "Launch removal/Enabled");
+    c.removal.check_interval  = p.positive(D + "Launch removal/Check interval");
+    c.removal.energy_fraction = p.positive(D + "Launch removal/End energy fraction");
+    if (c.removal.enabled && std::abs(c.sim.gravity.x) + std::abs(c.sim.gravity.y) > 0)
+      throw p.error(D + "Gravity", "launch removal needs a vertical gravity (x and y "
+                                   "components zero).");
     c.checkpoint_interval = p.non_negative(D + "Checkpoint/Interval");
     c.resume              = p.get_bool(D + "Checkpoint/Resume");
 

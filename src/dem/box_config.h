@@ -4,6 +4,7 @@
 
 #include "common/parameters.h"
 #include "common/system.h"
+#include "dem/launch_removal.h"
 #include "dem/simulation.h"
 #include "dem/time_step.h"
 
@@ -67,7 +68,8 @@ namespace cocoa::dem
     FloorSettings      floor;
     PackingSettings    packing;
     OutputSettings     output;
-    double             end_time = 0;
+    LaunchRemovalSettings removal;
+    double             end_time = 0; ///< (the latest end with launch removal) [s]
     double             checkpoint_interval = 0;
     bool               resume = true;
     double             v_max  = 2;

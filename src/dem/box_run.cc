@@ -6,6 +6,7 @@
 #include "dem/checkpoint.h"
 #include "dem/floor_table.h"
 #include "dem/launch_recorder.h"
+#include "dem/launch_removal.h"
 #include "dem/packing.h"
 #include "dem/quantile_recorder.h"
 #include "dem/sin2_pulse.h"
@@ -147,9 +148,12 @@ namespace cocoa::dem
     run_settings.launch_height      = surface + c.output.launch_height;
     Simulation sim(std::move(grains), run_settings, floor, 0, start_step);
     LaunchRecorder launches(surface, c.output.launch_height);
+    LaunchRemoval  removal(c.removal, -c.sim.gravity.z);
     if (resumed)
       {
         launches.launches = state.launches;
+        removal.peak_energy = state.removal_peak_energy;
+        removal.removed     = state.removed;
         sim.neighbours().set_pending_springs(state.spring_ids, state.springs);
         sim.mark_forces_current();
       }
@@ -166,18 +170,25 @@ namespace cocoa::dem
     const unsigned long nq    = steps_of(c.output.quantile_interval, dt);
     const unsigned long ns    = steps_of(c.output.snapshot_interval, dt);
     const unsigned long nc    = steps_of(c.checkpoint_interval, dt);
+    const unsigned long nr    = c.removal.enabled ? steps_of(c.removal.check_interval, dt) : 0;
+    bool                ended = false; // by the launch removal's end criterion
     Progress progress("dem", total, verbose, c.output.progress_interval);
     auto after_step = [&](Simulation &s) {
       launches.update(s);
       const unsigned long k = s.step();
+      if (nr && k % nr == 0)
+        {
+          removal.apply(s, launches, *floor);
+          ended = removal.finished(s, *floor);
+        }
       if (k % nq == 0)
         quantiles.record(s);
       if (ns && k % ns == 0 && k < total)
         snapshots.write(out, s.grains(), s.time());
-      if (nc && k % nc == 0 && k < total)
+      if (nc && k % nc == 0 && k < total && !ended)
         {
           write_checkpoint(checkpoint, out.parameter_hash(), s, quantiles,
-                           launches, snapshots);
+                           launches, snapshots, removal);
           s.request_rebuild();
         }
       if (k % 64 == 0 || k == total)
@@ -190,11 +201,23 @@ namespace cocoa::dem
         }
     };
     const std::clock_t cpu0 = std::clock();
-    if (total > sim.step())
-      sim.advance(total - sim.step(), after_step);
+    // With launch removal, in runs of steps up to the next check, so that
+    // the run can end there.
+    while (total > sim.step() && !ended)
+      {
+        const unsigned long k = sim.step();
+        sim.advance(nr ? std::min(total - k, nr - k % nr) : total - k, after_step);
+      }
     const double cpu = double(std::clock() - cpu0) / CLOCKS_PER_SEC;
-    if (total % nq != 0)
+    if (sim.step() % nq != 0)
       quantiles.record(sim);
+    if (verbose && c.removal.enabled)
+      log << "dem: launch removal: " << removal.removed << " grains taken out of the bed; "
+          << (ended ? "the run ended at t = " : "the run reached its end time t = ")
+          << sim.time() << " s, the bed's kinetic energy " << removal.last_energy
+          << " J against its peak " << removal.peak_energy << " J ("
+          << (removal.peak_energy > 0 ? removal.last_energy / removal.peak_energy : 0)
+          << "; the end fraction is " << c.removal.energy_fraction << ")" << std::endl;
 
     for (const auto &g : sim.grains().v)
       if (!std::isfinite(g.x + g.y + g.z))
@@ -210,9 +233,10 @@ namespace cocoa::dem
     const double wall = std::chrono::duration<double>(clock::now() - wall0).count();
     if (verbose)
       {
-        const double rate = (total - start_step) * double(sim.grains().size()) /
+        const double steps = double(sim.step() - start_step);
+        const double rate = steps * double(sim.grains().size()) /
                             std::max(1e-9, progress.elapsed());
-        log << "dem: done: " << total << " steps of " << dt << " s, "
+        log << "dem: done: " << sim.step() << " steps of " << dt << " s, "
             << sim.neighbours().n_builds() << " list builds, "
             << launches.launches.size() << " grains launched; of these "
             << 100 * launches.fraction_above(system.escape_speed())
@@ -223,7 +247,7 @@ namespace cocoa::dem
             << "dem: wall time " << Progress::format_duration(wall) << ", "
             << rate / 1e6 << " million particle-steps/s; processor time of the "
             << "stepping loop " << cpu << " s (all threads), "
-            << (total - start_step) * double(sim.grains().size()) / std::max(1e-9, cpu) / 1e6
+            << steps * double(sim.grains().size()) / std::max(1e-9, cpu) / 1e6
             << " million particle-steps per processor-second\n";
         const double bytes = sim.grains().memory_bytes() + sim.neighbours().memory_bytes();
         log << "dem: memory of grains and neighbour list " << bytes / 1048576.0

@@ -23,7 +23,8 @@ namespace cocoa::dem
   void
   write_checkpoint(const std::string &path, const std::string &run_hash,
                    const Simulation &sim, const QuantileRecorder &q,
-                   const LaunchRecorder &l, const SnapshotWriter &s)
+                   const LaunchRecorder &l, const SnapshotWriter &s,
+                   const LaunchRemoval &r)
   {
     const Particles & p = sim.grains();
     const std::size_t n = p.size();
@@ -34,6 +35,8 @@ namespace cocoa::dem
       h5.attribute("step", static_cast<double>(sim.step()));
       h5.attribute("dt", sim.config().dt);
       h5.attribute("surface", l.surface);
+      h5.attribute("removal_peak_energy", r.peak_energy);
+      h5.attribute("removed", static_cast<double>(r.removed));
       std::vector<double> xr(4 * n), tk(7 * n);
       std::vector<Vec3>   anchor(n);
       for (std::size_t i = 0; i < n; ++i)
@@ -96,6 +99,11 @@ namespace cocoa::dem
     s.step    = static_cast<unsigned long>(h5.number_attribute("step"));
     s.dt      = h5.number_attribute("dt");
     s.surface = h5.number_attribute("surface");
+    if (h5.has_attribute("removal_peak_energy"))
+      {
+        s.removal_peak_energy = h5.number_attribute("removal_peak_energy");
+        s.removed = static_cast<std::size_t>(h5.number_attribute("removed"));
+      }
     const Array xr = h5.read("xr", 2);
     const std::size_t n = xr.shape[0];
     const Array wh = h5.read("wall_history", 3);

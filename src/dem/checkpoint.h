@@ -6,6 +6,7 @@
 #pragma once
 
 #include "dem/launch_recorder.h"
+#include "dem/launch_removal.h"
 #include "dem/quantile_recorder.h"
 #include "dem/simulation.h"
 #include "dem/snapshot_writer.h"
@@ -24,6 +25,8 @@ namespace cocoa::dem
     QuantileRecorder quantiles;
     std::vector<Launch> launches;
     double           surface = 0;
+    double           removal_peak_energy = 0; ///< LaunchRemoval::peak_energy [J]
+    std::size_t      removed = 0;             ///< LaunchRemoval::removed
     std::vector<std::pair<double, std::string>> snapshots;
   };
 
@@ -31,7 +34,8 @@ namespace cocoa::dem
   void
   write_checkpoint(const std::string &path, const std::string &run_hash,
                    const Simulation &sim, const QuantileRecorder &q,
-                   const LaunchRecorder &l, const SnapshotWriter &s);
+                   const LaunchRecorder &l, const SnapshotWriter &s,
+                   const LaunchRemoval &r);
 
   /// Read a checkpoint; returns false if it belongs to another run (hash).
   bool

@@ -149,6 +149,8 @@ namespace cocoa::dem
         const double h =
           d.open ? norm(Vec3{x.x - d.centre.x, x.y - d.centre.y, x.z - d.centre.z}) : x.z;
         auto &s = particles.state[i];
+        if (particles.launched[i] & launch_flag::removed)
+          continue; // ballistic for good
         if (s == GrainState::free && h > cut)
           s = GrainState::ballistic;
         else if (s == GrainState::ballistic && h <= cut)

@@ -42,10 +42,11 @@ namespace cocoa::dem
     double launch_height = std::numeric_limits<double>::infinity();
   };
 
-  /// Flags of Particles::launched.
+  /// Flags of Particles::launched. `removed`: taken out of the bed for good
+  /// (LaunchRemoval); such a grain stays ballistic.
   namespace launch_flag
   {
-    constexpr std::uint8_t recorded = 1, was_in_contact = 2, fresh = 4;
+    constexpr std::uint8_t recorded = 1, was_in_contact = 2, fresh = 4, removed = 8;
   }
 
   class Simulation

@@ -50,3 +50,9 @@ cocoa_error_test(NAME dem.input.aggregate_step
 cocoa_error_test(NAME dem.input.aggregate_grains
   REGEX "Entry 'DEM/Grains/Maximum radius' = '20'.*at most a fifth"
   COMMAND ${CMAKE_BINARY_DIR}/bin/cocoa-dem --validate ${_agg} --set "DEM/Grains/Maximum radius=20")
+
+# Issue 19: launches recorded without flying give the full flight's launch
+# statistics (lofted fraction, launch-speed quantiles) within 2 %, ending
+# earlier; bit-identical for 1 and 2 threads.
+cocoa_script_test(NAME dem.launch_removal NP 2
+  COMMAND ${COCOA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_launch_removal.py)

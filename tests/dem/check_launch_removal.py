@@ -8,6 +8,7 @@ with removal, 1 and 2 threads give bit-identical launches.
 
 Run by ctest with COCOA_BIN and COCOA_SOURCE set."""
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -30,7 +31,8 @@ def run(out, *sets):
     for s in sets:
         args += ["--set", s]
     t0 = time.time()
-    subprocess.run(args, check=True, stdout=subprocess.DEVNULL)
+    r = subprocess.run(args, check=True, stdout=subprocess.PIPE, text=True)
+    run.log = r.stdout
     return time.time() - t0
 
 
@@ -43,6 +45,8 @@ packing = "DEM/Packing/File=" + os.path.join(packing_dir, "packing.h5")
 full_dir, rem_dir, rem2_dir = (os.path.join(WORK, n) for n in ("full", "removal", "removal_2threads"))
 wall_full = run(full_dir, packing)
 wall_rem = run(rem_dir, packing, "DEM/Launch removal/Enabled=true")
+m = re.search(r"launch removal: (\d+) grains taken out", run.log)
+removed = int(m.group(1)) if m else 0
 run(rem2_dir, packing, "DEM/Launch removal/Enabled=true", "DEM/Threads=2")
 full, rem = launch_statistics(full_dir), launch_statistics(rem_dir)
 ok = True
@@ -56,6 +60,8 @@ for key in ("fraction", "speed_p10", "speed_p50", "speed_p90"):
     ok &= good
     print(f"{'ok' if good else 'FAIL'}: {key}: removal {rem[key]:.5g}, full flight "
           f"{full[key]:.5g}, relative difference {e:.4f} (tolerance {TOL})")
+print(f"{'ok' if removed > 0 else 'FAIL'}: {removed} grains taken out of the bed")
+ok &= removed > 0
 if not rem["end_time_s"] < full["end_time_s"]:
     print("FAIL: the run with removal did not end early")
     ok = False

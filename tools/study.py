@@ -1,5 +1,6 @@
 #!/usr/bin/python3
-"""Refinement and parameter studies of the wave stage.
+"""Refinement and parameter studies of the wave stage (and, with
+"stage": "dem" in the study file, of the DEM box: tools/dem_study.py).
 
 usage: tools/study.py STUDY.json [--bin BUILD/bin] [--out DIR] [--np N]
                        [--launcher "PREFIX"]
@@ -67,6 +68,9 @@ def main():
     for key in ("name", "base", "runs"):
         if key not in st:
             sys.exit(f"study: '{a.study}' lacks the key '{key}'")
+    if st.get("stage", "wave") == "dem":
+        import dem_study
+        return dem_study.run_study(a.study, st, here, a)
     base = st["base"] if os.path.isabs(st["base"]) else os.path.join(here, st["base"])
     if not os.path.exists(base):
         sys.exit(f"study: the base parameter file '{base}' does not exist")

@@ -56,3 +56,11 @@ cocoa_error_test(NAME dem.input.aggregate_grains
 # earlier; bit-identical for 1 and 2 threads.
 cocoa_script_test(NAME dem.launch_removal NP 2
   COMMAND ${COCOA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_launch_removal.py)
+
+# Issue 19, item 2: the resolution study of the DEM box (label long: box
+# width, grain size, Young's modulus, packing seeds, for the weak, middle and
+# strong floor pulses of the nominal; prm/studies/dem_resolution.json).
+cocoa_script_test(NAME dem.resolution_study NP 2 LABELS long
+  COMMAND ${COCOA_PYTHON} ${CMAKE_SOURCE_DIR}/tools/study.py
+          ${CMAKE_SOURCE_DIR}/prm/studies/dem_resolution.json --bin ${CMAKE_BINARY_DIR}/bin
+          --out ${CMAKE_CURRENT_BINARY_DIR}/dem_resolution)

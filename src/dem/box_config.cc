@@ -191,9 +191,9 @@ namespace cocoa::dem
     // Launch removal (issue 19; doc/dem.md, "Launches recorded without flying")
     declare(prm, D + "Launch removal/Enabled", "false", Patterns::Bool(), "-",
             "Record a grain or a contact-connected cluster that has left the bed "
-            "(touching neither the floor, a wall nor a glued grain; rising faster "
-            "than every grain below its top and than the floor will still rise; its "
-            "lowest centre reaching the launch height under the gravity) and take it "
+            "(touching neither the floor, a wall nor a glued grain; its lowest centre "
+            "above the launch height; rising faster than every grain below its top "
+            "and than the floor will still rise) and take it "
             "out of the contact computation (it flies ballistically); end the run "
             "once the floor has stopped and the bed's kinetic energy has fallen "
             "below 'End energy fraction' of its peak ('Time/End time' is then the "

@@ -4,7 +4,8 @@
 // The full step is timed for each rheology: elastic; constant Q (3
 // mechanisms); elastoplastic about the lithostatic prestress with every
 // point yielding (strains of 1e-3) and with none (strains of 1e-9); and
-// elastoplastic with constant Q.
+// elastoplastic with constant Q; each inelastic case also with the state
+// stored in single precision; the elastic case again at the end.
 //   mpirun -np N build/bin/cocoa-bench-wave [element size m] [out.csv] [degrees]
 // One line per degree and rheology is appended to the CSV.
 #include "wave/elastic_operator.h"
@@ -69,12 +70,22 @@ main(int argc, char **argv)
         InelasticModel *model;
         double          amplitude;
       };
+      InelasticModel q_single = q_model, p_single = p_model, pq_single = pq_model;
+      q_single.single_precision_state = p_single.single_precision_state =
+        pq_single.single_precision_state = true;
       InelasticModel elastic;
+      // The elastic case again at the end shows how much the machine's
+      // speed drifted during the series.
       const std::vector<Case> cases = {{"elastic", &elastic, 1e-3},
                                        {"constant Q", &q_model, 1e-3},
+                                       {"constant Q, single-precision state", &q_single, 1e-3},
                                        {"elastoplastic, all yielding", &p_model, 1e-3},
+                                       {"elastoplastic, all yielding, single", &p_single, 1e-3},
                                        {"elastoplastic, none yielding", &p_model, 1e-12},
-                                       {"elastoplastic + constant Q", &pq_model, 1e-3}};
+                                       {"elastoplastic, none yielding, single", &p_single, 1e-12},
+                                       {"elastoplastic + constant Q", &pq_model, 1e-3},
+                                       {"elastoplastic + constant Q, single", &pq_single, 1e-3},
+                                       {"elastic (again)", &elastic, 1e-3}};
       const double n = dof.n_dofs();
       double       elastic_rate = 0;
       for (const Case &c : cases)
@@ -116,7 +127,7 @@ main(int argc, char **argv)
           MPI_Barrier(comm);
           t_step.stop();
           const double step_rate = reps * n / t_step.wall_time();
-          if (c.model == &elastic)
+          if (c.model == &elastic && elastic_rate == 0)
             elastic_rate = step_rate;
           const double yielded = Utilities::MPI::sum(double(op->tally().yielded), comm) /
                                  Utilities::MPI::sum(double(op->n_quadrature_points()), comm);

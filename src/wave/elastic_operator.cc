@@ -21,6 +21,7 @@
 #endif
 
 #include "wave/elastic_operator.h"
+#include "wave/state_storage.h"
 
 namespace cocoa::wave
 {
@@ -244,7 +245,9 @@ namespace cocoa::wave
     ///
     /// State per point: the elastic strain of the previous step eps_e, the
     /// plastic strain eps_p (plasticity) and, per mechanism l, the memory
-    /// variables zeta_kappa (scalar) and zeta_mu (deviator). The wave stress
+    /// variables zeta_kappa (scalar) and zeta_mu (a deviator, 5 entries
+    /// stored), all stored as S (double, or float to halve the traffic; the
+    /// arithmetic is double). The wave stress
     /// is s = kappa_U tr(eps_e) I + 2 mu_U dev(eps_e) - sum_l (zeta_kappa_l I
     /// + 2 zeta_mu_l), the memory variables advanced by the trapezoidal rule
     ///   zeta^n = ((1 - h) zeta^{n-1} + h Y M_U (eps_e^{n-1} + eps_e^n)) / (1 + h),
@@ -253,8 +256,9 @@ namespace cocoa::wave
     /// M_U (1 - sum_l h Y_l / (1 + h)) and an offset; the return mapping of
     /// prestress + s uses these effective moduli, so that stress, plastic
     /// strain and memory variables stay consistent and the energy identity of
-    /// the scheme holds exactly (EnergyTally).
-    template <int degree>
+    /// the scheme holds exactly (EnergyTally; with S = float to the rounding
+    /// of the stored state, about 1e-7 relative per step).
+    template <int degree, typename S>
     class InelasticOperatorImpl : public ElasticOperatorImpl<degree>
     {
     public:
@@ -276,16 +280,16 @@ namespace cocoa::wave
             bulk  = *model.bulk;
             shear = *model.shear;
           }
-        const std::size_t n = std::size_t(this->matrix_free.n_cell_batches()) * nq;
-        ee.resize(6 * n, VA());
-        zk.resize(n_mech * n, VA());
-        zm.resize(6 * n_mech * n, VA());
+        const std::size_t n = std::size_t(this->matrix_free.n_cell_batches()) * nq * W;
+        ee.resize(6 * n, S());
+        zk.resize(n_mech * n, S());
+        zm.resize(5 * n_mech * n, S());
         if (plastic)
           {
             law = *model.plasticity;
             iso = model.isotropic_prestress;
-            ep.resize(6 * n, VA());
-            sigma0.resize((iso ? 1 : 6) * n, VA());
+            ep.resize(6 * n, S());
+            sigma0.resize((iso ? 1 : 6) * n / W, VA());
             tabulate_prestress(model);
           }
       }
@@ -318,16 +322,84 @@ namespace cocoa::wave
         return energies;
       }
 
+      std::vector<double>
+      save_state() const override
+      {
+        std::vector<double> out = {energies.attenuation, energies.plastic,
+                                   energies.prestress_work, double(steps_done)};
+        out.reserve(n_header + ee.size() + ep.size() + zk.size() + zm.size());
+        for (const auto *a : {&ee, &ep, &zk, &zm})
+          out.insert(out.end(), a->begin(), a->end());
+        return out;
+      }
+
+      void
+      load_state(const std::vector<double> &in) override
+      {
+        const std::size_t need = n_header + ee.size() + ep.size() + zk.size() + zm.size();
+        if (in.size() != need)
+          throw std::runtime_error(
+            "cocoa::wave: the saved quadrature-point state has " + std::to_string(in.size()) +
+            " values where this operator needs " + std::to_string(need) +
+            ": it was written with another mesh, partition (number of ranks), degree, "
+            "rheology or number of relaxation mechanisms");
+        energies.attenuation    = in[0];
+        energies.plastic        = in[1];
+        energies.prestress_work = in[2];
+        steps_done              = static_cast<unsigned long>(in[3]);
+        std::size_t k           = n_header;
+        for (auto *a : {&ee, &ep, &zk, &zm})
+          for (auto &x : *a)
+            x = static_cast<S>(in[k++]);
+      }
+
       std::size_t
       memory_consumption() const override
       {
         return ElasticOperatorImpl<degree>::memory_consumption() +
-               (ee.size() + ep.size() + sigma0.size() + zk.size() + zm.size()) * sizeof(VA);
+               (ee.size() + ep.size() + zk.size() + zm.size()) * sizeof(S) +
+               sigma0.size() * sizeof(VA);
       }
 
     private:
-      static constexpr unsigned nq = Utilities::pow(degree + 1, 3);
-      using Tensor2                = SymmetricTensor<2, 3, VA>;
+      static constexpr unsigned nq       = Utilities::pow(degree + 1, 3);
+      static constexpr unsigned W        = VA::size();
+      static constexpr unsigned n_header = 4;
+      using Tensor2                      = SymmetricTensor<2, 3, VA>;
+
+      /// The symmetric tensor whose 6 raw entries start at entry @p k.
+      static Tensor2
+      load_sym(const AlignedVector<S> &a, std::size_t k)
+      {
+        Tensor2 t;
+        for (unsigned c = 0; c < 6; ++c)
+          t.access_raw_entry(c) = load_lanes<VA>(&a[(k + c) * W]);
+        return t;
+      }
+      static void
+      store_sym(AlignedVector<S> &a, std::size_t k, const Tensor2 &t)
+      {
+        for (unsigned c = 0; c < 6; ++c)
+          store_lanes(&a[(k + c) * W], t.access_raw_entry(c));
+      }
+      /// A deviator stored as its raw entries 0, 1, 3, 4, 5 (xx, yy, xy, xz,
+      /// yz; zz = -xx - yy) from entry @p k.
+      static Tensor2
+      load_dev(const AlignedVector<S> &a, std::size_t k)
+      {
+        Tensor2 t;
+        for (unsigned j = 0; j < 5; ++j)
+          t.access_raw_entry(dev_entry[j]) = load_lanes<VA>(&a[(k + j) * W]);
+        t.access_raw_entry(2) = -(t.access_raw_entry(0) + t.access_raw_entry(1));
+        return t;
+      }
+      static void
+      store_dev(AlignedVector<S> &a, std::size_t k, const Tensor2 &t)
+      {
+        for (unsigned j = 0; j < 5; ++j)
+          store_lanes(&a[(k + j) * W], t.access_raw_entry(dev_entry[j]));
+      }
+      static constexpr unsigned dev_entry[5] = {0, 1, 3, 4, 5};
 
       void
       tabulate_prestress(const InelasticModel &model)
@@ -337,7 +409,7 @@ namespace cocoa::wave
           {
             phi.reinit(cell);
             for (unsigned q = 0; q < nq; ++q)
-              for (unsigned l = 0; l < VA::size(); ++l)
+              for (unsigned l = 0; l < W; ++l)
                 {
                   Point<3> x;
                   for (unsigned d = 0; d < 3; ++d)
@@ -400,17 +472,17 @@ namespace cocoa::wave
       }
 
       /// The wave stress of the previous step, from its elastic strain and
-      /// memory variables (still stored).
+      /// memory variables @p zk0, @p zm0.
       Tensor2
-      previous_stress(std::size_t at, const VA &kU, const VA &mU, const Tensor2 &e_prev) const
+      previous_stress(const VA &kU, const VA &mU, const Tensor2 &e_prev, const VA *zk0,
+                      const Tensor2 *zm0) const
       {
         Tensor2 s  = (2.0 * mU) * deviatoric_part(e_prev);
         VA      pk = kU * trace(e_prev);
         for (unsigned l = 0; l < n_mech; ++l)
           {
-            pk -= zk[at * n_mech + l];
-            for (unsigned c = 0; c < 6; ++c)
-              s.access_raw_entry(c) -= 2.0 * zm[6 * (at * n_mech + l) + c];
+            pk -= zk0[l];
+            s -= 2.0 * zm0[l];
           }
         for (unsigned d = 0; d < 3; ++d)
           s[d][d] += pk;
@@ -419,14 +491,18 @@ namespace cocoa::wave
 
       /// Return mapping of prestress + s with the effective moduli (kE, mE),
       /// where the trial is outside the elastic domain in some lane: updates
-      /// s, the elastic strain e and the plastic strain, and adds the
+      /// s, the elastic strain e and the plastic strain e_p, sets the
       /// dissipation (sigma_n + sigma_{n-1}) / 2 : d eps_p and the prestress
-      /// work to @p d_pl and @p w_pre (per unit volume).
-      void
+      /// work in @p d_pl and @p w_pre (per unit volume), and returns whether
+      /// some lane yielded (else nothing changes). @p e_prev gives the
+      /// previous elastic strain (loaded only when needed).
+      template <typename PreviousStrain>
+      bool
       plastic_correction(const FEEvaluation<3, degree, degree + 1, 3, double, VA> &phi,
                          unsigned q, unsigned lanes, std::size_t at, const VA &kU, const VA &mU,
-                         const VA &kE, const VA &mE, const Tensor2 &e_prev, Tensor2 &s,
-                         Tensor2 &e, VA &d_pl, VA &w_pre) const
+                         const VA &kE, const VA &mE, const PreviousStrain &e_prev,
+                         const VA *zk0, const Tensor2 *zm0, Tensor2 &s, Tensor2 &e,
+                         Tensor2 &e_p, VA &d_pl, VA &w_pre) const
       {
         const Tensor2 s0    = prestress_at(at);
         Tensor2       sigma = s + s0;
@@ -435,16 +511,15 @@ namespace cocoa::wave
         for (unsigned l = 0; l < lanes; ++l)
           n_out += f[l] > 0;
         if (n_out == 0)
-          return;
+          return false;
         energies.yielded += n_out;
         const Tensor2 dep    = return_map(law, kE, mE, sigma);
-        const Tensor2 s_prev = previous_stress(at, kU, mU, e_prev);
-        d_pl += (0.5 * (sigma + s_prev + s0)) * dep; // (sigma_n + sigma_{n-1}) / 2 : d eps_p
-        w_pre += s0 * dep;
-        s = sigma - s0;
+        const Tensor2 s_prev = previous_stress(kU, mU, e_prev(), zk0, zm0);
+        d_pl  = (0.5 * (sigma + s_prev + s0)) * dep; // (sigma_n + sigma_{n-1}) / 2 : d eps_p
+        w_pre = s0 * dep;
+        s     = sigma - s0;
         e -= dep;
-        for (unsigned c = 0; c < 6; ++c)
-          ep[6 * at + c] += dep.access_raw_entry(c);
+        e_p += dep;
         // The returned stress must lie on or inside the yield surface.
         const VA after = yield_function(law, sigma);
         for (unsigned l = 0; l < lanes; ++l)
@@ -459,27 +534,25 @@ namespace cocoa::wave
                   energies.failure_point[d] = phi.quadrature_point(q)[d][l];
               }
           }
+        return true;
       }
 
       /// psi(eps_e, zeta) per unit volume: 1/2 kU tr^2 - sum zk tr + sum
       /// zk^2 / (2 Yk kU) + mU e:e - 2 sum zm:e + sum zm:zm / (Ym mU).
       VA
-      free_energy(std::size_t at, const VA &kU, const VA &mU, const Tensor2 &e) const
+      free_energy(const VA &kU, const VA &mU, const Tensor2 &e, const VA *zk1,
+                  const Tensor2 *zm1) const
       {
         const VA      tr  = trace(e);
         const Tensor2 dev = deviatoric_part(e);
         VA            psi = 0.5 * kU * tr * tr + mU * (dev * dev);
         for (unsigned l = 0; l < n_mech; ++l)
           {
-            const VA &z = zk[at * n_mech + l];
-            Tensor2   m;
-            for (unsigned c = 0; c < 6; ++c)
-              m.access_raw_entry(c) = zm[6 * (at * n_mech + l) + c];
-            psi -= z * tr + 2.0 * (m * dev);
+            psi -= zk1[l] * tr + 2.0 * (zm1[l] * dev);
             if (bulk.Y[l] > 0)
-              psi += z * z / ((2 * bulk.Y[l]) * kU);
+              psi += zk1[l] * zk1[l] / ((2 * bulk.Y[l]) * kU);
             if (shear.Y[l] > 0)
-              psi += (m * m) / (shear.Y[l] * mU);
+              psi += (zm1[l] * zm1[l]) / (shear.Y[l] * mU);
           }
         return psi;
       }
@@ -491,8 +564,8 @@ namespace cocoa::wave
                             const std::pair<unsigned int, unsigned int> &range) const
       {
         FEEvaluation<3, degree, degree + 1, 3, double, VA> phi(data);
-        VA      Ak[max_mechanisms];
-        Tensor2 Am[max_mechanisms];
+        VA      Ak[max_mechanisms], Zk[max_mechanisms];
+        Tensor2 Am[max_mechanisms], Zm[max_mechanisms];
         for (unsigned cell = range.first; cell < range.second; ++cell)
           {
             phi.reinit(cell);
@@ -506,30 +579,37 @@ namespace cocoa::wave
                 const std::size_t at = std::size_t(cell) * nq + q;
                 const VA          kU = lam[q] + (2.0 / 3.0) * shm[q], mU = shm[q];
                 const VA          JxW = phi.JxW(q);
-                VA *              e_store = &ee[6 * at];
-                Tensor2           e_prev, e = phi.get_symmetric_gradient(q);
-                for (unsigned c = 0; c < 6; ++c)
-                  e_prev.access_raw_entry(c) = e_store[c];
+                Tensor2           e   = phi.get_symmetric_gradient(q);
+                Tensor2           ep0;
                 if (plastic)
-                  for (unsigned c = 0; c < 6; ++c)
-                    e.access_raw_entry(c) -= ep[6 * at + c];
+                  {
+                    ep0 = load_sym(ep, 6 * at);
+                    e -= ep0;
+                  }
+                // The previous elastic strain: needed by the memory update,
+                // and by the plastic dissipation only where a lane yields.
+                Tensor2 e_prev;
+                if (n_mech)
+                  e_prev = load_sym(ee, 6 * at);
+                auto previous = [&]() { return n_mech ? e_prev : load_sym(ee, 6 * at); };
                 // The offsets A_l of the memory variables, and the trial wave
                 // stress s = kE tr(e) I + 2 mE dev(e) - sum_l (A_k,l I + 2 A_m,l).
-                const VA      tr_prev  = trace(e_prev);
-                const Tensor2 dev_prev = deviatoric_part(e_prev);
-                VA            A_k      = VA();
-                Tensor2       A_m;
-                for (unsigned l = 0; l < n_mech; ++l)
+                VA      A_k = VA();
+                Tensor2 A_m;
+                if (n_mech)
                   {
-                    const double g = 1 / (1 + h[l]);
-                    Ak[l] = g * ((1 - h[l]) * zk[at * n_mech + l] + (h[l] * bulk.Y[l]) * kU * tr_prev);
-                    const VA *z0 = &zm[6 * (at * n_mech + l)];
-                    for (unsigned c = 0; c < 6; ++c)
-                      Am[l].access_raw_entry(c) =
-                        g * ((1 - h[l]) * z0[c] +
-                             (h[l] * shear.Y[l]) * mU * dev_prev.access_raw_entry(c));
-                    A_k += Ak[l];
-                    A_m += Am[l];
+                    const VA      tr_prev  = trace(e_prev);
+                    const Tensor2 dev_prev = deviatoric_part(e_prev);
+                    for (unsigned l = 0; l < n_mech; ++l)
+                      {
+                        const double g = 1 / (1 + h[l]);
+                        Zk[l]          = load_lanes<VA>(&zk[(at * n_mech + l) * W]);
+                        Zm[l]          = load_dev(zm, 5 * (at * n_mech + l));
+                        Ak[l] = g * ((1 - h[l]) * Zk[l] + (h[l] * bulk.Y[l]) * kU * tr_prev);
+                        Am[l] = g * ((1 - h[l]) * Zm[l] + ((h[l] * shear.Y[l]) * mU) * dev_prev);
+                        A_k += Ak[l];
+                        A_m += Am[l];
+                      }
                   }
                 const VA kE = keep_k * kU, mE = keep_m * mU;
                 Tensor2  s  = (2.0 * mE) * deviatoric_part(e) - 2.0 * A_m;
@@ -541,38 +621,40 @@ namespace cocoa::wave
                 if (plastic)
                   {
                     VA dq = VA(), wq = VA();
-                    plastic_correction(phi, q, lanes, at, kU, mU, kE, mE, e_prev, s, e, dq, wq);
-                    d_pl += JxW * dq;
-                    w_pre += JxW * wq;
+                    if (plastic_correction(phi, q, lanes, at, kU, mU, kE, mE, previous, Zk, Zm,
+                                           s, e, ep0, dq, wq))
+                      {
+                        store_sym(ep, 6 * at, ep0);
+                        d_pl += JxW * dq;
+                        w_pre += JxW * wq;
+                      }
                   }
                 // Memory variables from the final elastic strain, and their
                 // dissipation |d zeta|^2 / (2 h Y M_U) (shear: 2 |d zeta|^2).
-                const VA      tr  = trace(e);
-                const Tensor2 dev = deviatoric_part(e);
-                VA            dq  = VA();
-                for (unsigned l = 0; l < n_mech; ++l)
+                if (n_mech)
                   {
-                    VA &     z1 = zk[at * n_mech + l];
-                    const VA zn = Ak[l] + bk[l] * kU * tr;
-                    if (bulk.Y[l] > 0)
-                      dq += (zn - z1) * (zn - z1) / ((2 * h[l] * bulk.Y[l]) * kU);
-                    z1 = zn;
-                    VA *    m1 = &zm[6 * (at * n_mech + l)];
-                    Tensor2 dz;
-                    for (unsigned c = 0; c < 6; ++c)
+                    const VA      tr  = trace(e);
+                    const Tensor2 dev = deviatoric_part(e);
+                    VA            dq  = VA();
+                    for (unsigned l = 0; l < n_mech; ++l)
                       {
-                        const VA z = Am[l].access_raw_entry(c) + bm[l] * mU * dev.access_raw_entry(c);
-                        dz.access_raw_entry(c) = z - m1[c];
-                        m1[c]                  = z;
+                        const VA zn = Ak[l] + bk[l] * kU * tr;
+                        if (bulk.Y[l] > 0)
+                          dq += (zn - Zk[l]) * (zn - Zk[l]) / ((2 * h[l] * bulk.Y[l]) * kU);
+                        Zk[l] = zn;
+                        store_lanes(&zk[(at * n_mech + l) * W], zn);
+                        const Tensor2 zmn = Am[l] + (bm[l] * mU) * dev;
+                        const Tensor2 dz  = zmn - Zm[l];
+                        if (shear.Y[l] > 0)
+                          dq += (dz * dz) / ((h[l] * shear.Y[l]) * mU);
+                        Zm[l] = zmn;
+                        store_dev(zm, 5 * (at * n_mech + l), zmn);
                       }
-                    if (shear.Y[l] > 0)
-                      dq += (dz * dz) / ((h[l] * shear.Y[l]) * mU);
+                    d_att += JxW * dq;
                   }
-                d_att += JxW * dq;
                 if (want_stored)
-                  stored += JxW * free_energy(at, kU, mU, e);
-                for (unsigned c = 0; c < 6; ++c)
-                  e_store[c] = e.access_raw_entry(c);
+                  stored += JxW * free_energy(kU, mU, e, Zk, Zm);
+                store_sym(ee, 6 * at, e);
                 phi.submit_symmetric_gradient(s, q);
               }
             energies.attenuation += lane_sum(d_att, lanes);
@@ -593,9 +675,10 @@ namespace cocoa::wave
       mutable bool         want_stored = false;
       mutable unsigned long steps_done = 0;
       mutable EnergyTally  energies;
-      /// State at the quadrature points, (cell batch, point[, mechanism]) major.
-      mutable AlignedVector<VA> ee, ep, zk, zm;
-      AlignedVector<VA>         sigma0; ///< prestress: mean stress, or 6 entries
+      /// State at the quadrature points, (cell batch, point[, mechanism],
+      /// entry, lane) major, stored as S.
+      mutable AlignedVector<S> ee, ep, zk, zm;
+      AlignedVector<VA>        sigma0; ///< prestress: mean stress, or 6 entries
     };
   } // namespace
 
@@ -613,9 +696,12 @@ namespace cocoa::wave
     const bool inelastic = model.attenuation() || model.plasticity;
     auto make = [&](auto tag) -> std::unique_ptr<ElasticOperator> {
       constexpr int k = decltype(tag)::value;
+      if (inelastic && model.single_precision_state)
+        return std::make_unique<InelasticOperatorImpl<k, float>>(mapping, dof_handler,
+                                                                 constraints, material, model);
       if (inelastic)
-        return std::make_unique<InelasticOperatorImpl<k>>(mapping, dof_handler, constraints,
-                                                          material, model);
+        return std::make_unique<InelasticOperatorImpl<k, double>>(mapping, dof_handler,
+                                                                  constraints, material, model);
       return std::make_unique<ElasticOperatorImpl<k>>(mapping, dof_handler, constraints,
                                                       material);
     };

@@ -21,6 +21,8 @@
 #include "wave/plasticity.h"
 
 #include <functional>
+#include <stdexcept>
+#include <vector>
 #include <memory>
 #include <string>
 
@@ -46,6 +48,10 @@ namespace cocoa::wave
     /// Stress of the body at rest [Pa], tension positive (plasticity only).
     std::function<dealii::SymmetricTensor<2, 3>(const dealii::Point<3> &)> prestress;
     bool isotropic_prestress = true; ///< prestress = -p I (stored as p)
+    /// Store the quadrature-point state in single precision (arithmetic
+    /// stays double): half the state's memory and traffic; the energy
+    /// identity then holds to the float rounding of the state.
+    bool single_precision_state = false;
 
     bool
     attenuation() const
@@ -139,6 +145,25 @@ namespace cocoa::wave
     {
       static const EnergyTally none;
       return none;
+    }
+    /// The history state for a checkpoint: the energy tally (attenuation,
+    /// plastic, prestress work, steps) and the quadrature-point state
+    /// (previous elastic strain, plastic strain, memory variables) in this
+    /// rank's cell-batch order, as doubles (exact for a single-precision
+    /// state). Empty for the elastic operator.
+    virtual std::vector<double>
+    save_state() const
+    {
+      return {};
+    }
+    /// Restore what save_state() gave on the same mesh, partition and
+    /// model; throws std::runtime_error, naming the mismatch, otherwise.
+    virtual void
+    load_state(const std::vector<double> &state)
+    {
+      if (!state.empty())
+        throw std::runtime_error("cocoa::wave: a saved inelastic state cannot be loaded "
+                                 "into the elastic operator (the rheology differs)");
     }
     /// Quadrature points per cell times cells on this rank (for fractions).
     virtual unsigned long

@@ -22,6 +22,13 @@ namespace cocoa::wave
     d("Discretization/Degree", "4", Integer(1, 4), "-",
       "Polynomial degree k of the FE_Q(k) spectral elements (Gauss-Lobatto "
       "nodes and quadrature, so the mass matrix is diagonal).");
+    d("Discretization/State precision", "double", Selection("double|single"), "-",
+      "Storage precision of the inelastic state at the quadrature points (previous "
+      "elastic strain, plastic strain, attenuation memory variables); the arithmetic "
+      "stays double. single halves the state's memory and memory traffic, which "
+      "dominate the cost of the inelastic step; the energy budget then closes to the "
+      "float rounding of the state (about 1e-7 relative per step) instead of "
+      "round-off. No effect on the elastic rheology without attenuation.");
 
     d("Time stepping/End time", "3", Double(0), "s",
       "Simulated time after the impact.");
@@ -241,6 +248,7 @@ namespace cocoa::wave
   {
     WaveSettings s;
     s.degree          = p.get_integer("Wave/Discretization/Degree");
+    s.single_precision_state = p.get("Wave/Discretization/State precision") == "single";
     s.end_time        = p.positive("Wave/Time stepping/End time");
     s.time_step       = p.non_negative("Wave/Time stepping/Time step");
     s.safety_factor   = p.get_double("Wave/Time stepping/Safety factor");

@@ -133,6 +133,8 @@ namespace cocoa::wave
     ReceiverSettings receivers;
     OutputSettings   output;
     unsigned         degree = 4;
+    /// Inelastic state at the quadrature points stored as float.
+    bool single_precision_state = false;
     double           end_time = 3.0;     ///< [s]
     double           time_step = 0;      ///< [s]; 0 = safety * stable limit
     double           safety_factor = 0.8;

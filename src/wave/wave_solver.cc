@@ -242,6 +242,7 @@ namespace cocoa::wave
         model.prestress           = prestress.stress;
         model.isotropic_prestress = prestress.isotropic;
       }
+    model.single_precision_state = s.single_precision_state;
     op = make_elastic_operator(s.degree, mapping, dof_handler, constraints, material_fn, model);
     n_qpoints = Utilities::MPI::sum(double(op->n_quadrature_points()), comm);
     lap("matrix-free operator set up");

@@ -4,7 +4,9 @@
 // the prestress, to 1e-3 of the injected work (the scheme satisfies it to
 // round-off). The dissipations are never negative; the projectile contact
 // delivers exactly the momentum the projectile loses, and its energy loss
-// equals the source work to O(dt^2). Run on 2 MPI ranks.
+// equals the source work to O(dt^2). With the state stored in single
+// precision the budget closes to the float rounding (< 1e-5 of the work) and
+// the run agrees with the double one to 1e-5. Run on 2 MPI ranks.
 #include "wave/wave_solver.h"
 #include "wave_test_settings.h"
 
@@ -26,9 +28,11 @@ namespace
     const char *name;
     bool        plastic, attenuation, contact;
     double      dilation_deg;
+    bool        single = false;
   };
 
-  void
+  /// Runs the variant, checks its budget, returns its source work [J].
+  double
   check(const Variant &v)
   {
     WaveSettings s              = verification_settings();
@@ -50,6 +54,7 @@ namespace
     s.attenuation.enabled       = v.attenuation;
     s.attenuation.Qp = 10, s.attenuation.Qs = 8, s.attenuation.f_min = 0.2, s.attenuation.f_max = 5;
     s.attenuation.f_reference = 1;
+    s.single_precision_state  = v.single;
     WaveSolver solver(s, MPI_COMM_WORLD, ".", false);
     if (v.plastic) // a compressive prestress, zero at the surface
       solver.set_prestress([](const Point<3> &x) {
@@ -79,7 +84,10 @@ namespace
               << ", max yielded fraction " << yielded << std::endl;
     EXPECT_GT(work, 0) << v.name;
     EXPECT_LT(worst, 1e-3 * work) << v.name;
-    EXPECT_LT(worst, 1e-9 * work) << v.name << ": the identity is exact to round-off";
+    if (v.single)
+      EXPECT_LT(worst, 1e-5 * work) << v.name << ": to the float rounding of the state";
+    else
+      EXPECT_LT(worst, 1e-9 * work) << v.name << ": the identity is exact to round-off";
     EXPECT_GE(min_att, 0) << v.name;
     EXPECT_GE(min_pl, -1e-12 * work) << v.name;
     if (v.attenuation)
@@ -107,6 +115,7 @@ namespace
                   << " J" << std::endl;
         EXPECT_NEAR(lost, last.source_work, 0.02 * lost) << v.name;
       }
+    return last.source_work;
   }
 } // namespace
 
@@ -119,4 +128,13 @@ TEST(EnergyBudget, ClosesInEveryRheology)
                            Variant{"elastoplastic, contact", true, false, true, 0},
                            Variant{"elastoplastic psi = 10 deg + Q, contact", true, true, true, 10}})
     check(v);
+}
+
+TEST(EnergyBudget, SinglePrecisionState)
+{
+  const double w_double = check({"elastoplastic psi = 10 deg + Q, contact", true, true, true, 10});
+  const double w_single =
+    check({"elastoplastic psi = 10 deg + Q, contact, single-precision state", true, true, true,
+           10, true});
+  EXPECT_NEAR(w_single, w_double, 1e-5 * w_double);
 }

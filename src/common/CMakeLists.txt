@@ -44,14 +44,17 @@ add_library(cocoa_common STATIC
   csv.cc
   data_directory.cc
   epoch.cc
+  file_integrity.cc
   hash.cc
   hdf5_file.cc
+  interrupt.cc
   json.cc
   output_directory.cc
   parameters.cc
   progress.cc
   provenance.cc
   receiver_metrics.cc
+  sha256.cc
   surface_receivers.cc
   system.cc
   ${CMAKE_CURRENT_BINARY_DIR}/version.cc)

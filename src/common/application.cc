@@ -4,6 +4,7 @@
 #include "common/data_directory.h"
 #include "common/error.h"
 #include "common/version.h"
+#include "common/interrupt.h"
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/multithread_info.h>
@@ -141,6 +142,7 @@ namespace cocoa
     dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
     check_cpu();
     export_data_directory();
+    install_interrupt_handlers();
     MPI_Comm          comm    = MPI_COMM_WORLD;
     const bool        root    = dealii::Utilities::MPI::this_mpi_process(comm) == 0;
     const std::string program = "cocoa-" + stage.name;
@@ -203,6 +205,11 @@ namespace cocoa
       }
     catch (const RunError &e)
       {
+        if (const int signal = interrupt_signal())
+          {
+            report_error(program, "interrupted", e.what(), comm);
+            return interrupt_exit_code(signal);
+          }
         report_error(program, "run failed", e.what(), comm);
         return 3;
       }

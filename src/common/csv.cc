@@ -1,6 +1,7 @@
 #include "common/csv.h"
 
 #include "common/error.h"
+#include "common/file_integrity.h"
 #include "common/output_directory.h"
 
 #include <cmath>
@@ -63,6 +64,7 @@ namespace cocoa
   CsvTable::CsvTable(const std::string &path)
     : path(path)
   {
+    verify_file(path);
     std::ifstream in(path);
     if (!in)
       throw InputError("Cannot open the table '" + path + "'.");

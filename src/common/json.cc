@@ -1,6 +1,7 @@
 #include "common/json.h"
 
 #include "common/error.h"
+#include "common/file_integrity.h"
 #include "common/provenance.h"
 
 #include <nlohmann/json.hpp>
@@ -83,6 +84,7 @@ namespace cocoa
   Json
   read_json(const std::string &path)
   {
+    verify_file(path);
     std::ifstream in(path);
     if (!in)
       throw InputError("Cannot open '" + path + "'.");

@@ -1,7 +1,9 @@
 #include "common/output_directory.h"
 
 #include "common/error.h"
+#include "common/file_integrity.h"
 #include "common/hash.h"
+#include "common/interrupt.h"
 #include "common/json.h"
 #include "common/provenance.h"
 
@@ -48,7 +50,9 @@ namespace cocoa
   AtomicFile::AtomicFile(const std::string &final_path)
     : final_path(final_path)
     , temp_path(final_path + ".tmp-" + std::to_string(::getpid()))
-  {}
+  {
+    register_temporary(temp_path); // removed if a signal ends the run
+  }
 
   AtomicFile::~AtomicFile()
   {
@@ -57,6 +61,7 @@ namespace cocoa
         std::error_code ec;
         fs::remove(temp_path, ec);
       }
+    unregister_temporary(temp_path);
   }
 
   void
@@ -101,10 +106,11 @@ namespace cocoa
                                    const std::string &stage,
                                    const std::string &parameters_text,
                                    MPI_Comm           comm,
-                                   bool               overwrite)
+                                   bool               overwrite,
+                                   const std::string &identity)
     : dir(directory)
     , stage(stage)
-    , hash(hash_string(stage + "\n" + parameters_text))
+    , hash(hash_string(stage + "\n" + (identity.empty() ? parameters_text : identity)))
     , comm(comm)
     , enclosing_hash(provenance_now().parameters_hash)
   {
@@ -187,6 +193,15 @@ namespace cocoa
       .add("status", status)
       .add("written", utc_now())
       .add("outputs", outputs);
+    // A complete run records the checksum of each of its files, of their
+    // final bytes (provenance included; readers check them:
+    // common/file_integrity.h); a running one records none.
+    JsonObject sums;
+    if (status == "complete")
+      for (const auto &name : outputs)
+        if (fs::exists(path(name)))
+          sums.add(name, file_checksum(path(name)));
+    j.add("checksums", sums);
     write_file_atomically(path(stage + ".run.json"), j.str());
   }
 

@@ -56,7 +56,9 @@ namespace cocoa
   /// an InputError unless @p overwrite is set, in which case the files listed
   /// in the old manifest are removed first. Results of the same parameters
   /// are simply replaced. The parameters in use are written to
-  /// `<stage>.parameters.prm` next to the results.
+  /// `<stage>.parameters.prm` next to the results. The parameter hash is
+  /// taken over @p identity if given (the parameters without the folders
+  /// and thread counts: coupling/run_identity.h), else over the parameters.
   class OutputDirectory
   {
   public:
@@ -64,7 +66,8 @@ namespace cocoa
                     const std::string &stage,
                     const std::string &parameters_text,
                     MPI_Comm           comm,
-                    bool               overwrite = false);
+                    bool               overwrite = false,
+                    const std::string &identity  = "");
     /// Gives the provenance of later files back to the enclosing run (a DEM
     /// box's folder inside the dem stage's).
     ~OutputDirectory();

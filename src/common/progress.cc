@@ -9,9 +9,11 @@ namespace cocoa
   Progress::Progress(const std::string &label,
                      unsigned long      total_steps,
                      bool               print,
-                     double             interval_s)
+                     double             interval_s,
+                     unsigned long      first_step)
     : label(label)
     , total(total_steps)
+    , first(first_step)
     , print(print)
     , interval(interval_s)
     , start(std::chrono::steady_clock::now())
@@ -39,6 +41,14 @@ namespace cocoa
     return buf;
   }
 
+  double
+  Progress::time_left(double wall, unsigned long first, unsigned long step, unsigned long total)
+  {
+    if (step <= first || step >= total)
+      return 0.0;
+    return wall * double(total - step) / double(step - first);
+  }
+
   void
   Progress::update(unsigned long step, double t, const std::string &extra)
   {
@@ -46,15 +56,13 @@ namespace cocoa
       return;
     const double wall = elapsed();
     const bool   last = (total > 0 && step >= total);
-    if (!(last || step <= 1 || wall - last_print >= interval))
+    if (!(last || step <= first + 1 || wall - last_print >= interval))
       return;
     last_print = wall;
     char buf[256];
     if (total > 0)
       {
-        const double left =
-          step > 0 ? wall * double(total - std::min(step, total)) / double(step)
-                   : 0.0;
+        const double left = time_left(wall, first, step, total);
         std::snprintf(buf, sizeof buf,
                       "%s: step %lu/%lu (%5.1f%%)  t = %.6g s  wall %s  left %s",
                       label.c_str(), step, total, 100.0 * step / total, t,

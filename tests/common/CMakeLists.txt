@@ -2,6 +2,8 @@ cocoa_unit_test(NAME system SOURCES test_system.cc LIBS cocoa_common)
 cocoa_unit_test(NAME parameters SOURCES test_parameters.cc LIBS cocoa_common)
 cocoa_unit_test(NAME io SOURCES test_io.cc LIBS cocoa_common)
 cocoa_unit_test(NAME provenance SOURCES test_provenance.cc LIBS cocoa_common)
+cocoa_unit_test(NAME integrity SOURCES test_integrity.cc LIBS cocoa_common)
+cocoa_unit_test(NAME progress SOURCES test_progress.cc LIBS cocoa_common)
 
 # Bad input stops the run before any work, with a message that names the
 # entry, the value and the file.

@@ -1,0 +1,153 @@
+#include "common/interrupt.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <csignal>
+#include <cstring>
+
+namespace cocoa
+{
+  namespace
+  {
+    // Everything the handler touches is static storage, written before the
+    // signal can need it; the handler calls only async-signal-safe
+    // functions (unlink, open, write, close, _exit).
+    constexpr int          max_temporaries = 64;
+    constexpr std::size_t  max_path        = 4096;
+    char                   temporaries[max_temporaries][max_path];
+    volatile sig_atomic_t  temporary_used[max_temporaries];
+    char                   record_path[max_path];
+    char                   record_text[8192];
+    volatile sig_atomic_t  record_set = 0;
+    volatile sig_atomic_t  received   = 0;
+    std::atomic<int>       polling{0};
+    bool                   installed = false;
+
+    void
+    write_record(int signal)
+    {
+      if (!record_set)
+        return;
+      const int fd = ::open(record_path, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (fd < 0)
+        return;
+      char number[16];
+      int  n = 0;
+      for (int s = signal; s > 0 || n == 0; s /= 10)
+        number[n++] = char('0' + s % 10);
+      char digits[16];
+      for (int i = 0; i < n; ++i)
+        digits[i] = number[n - 1 - i];
+      ssize_t ignored = ::write(fd, record_text, std::strlen(record_text));
+      ignored         = ::write(fd, digits, n);
+      ignored         = ::write(fd, "}\n", 2);
+      (void)ignored;
+      ::close(fd);
+    }
+
+    extern "C" void
+    on_signal(int signal)
+    {
+      received = signal;
+      if (polling.load() > 0)
+        return;
+      for (int i = 0; i < max_temporaries; ++i)
+        if (temporary_used[i])
+          ::unlink(temporaries[i]);
+      write_record(signal);
+      ::_exit(128 + signal);
+    }
+  } // namespace
+
+  void
+  install_interrupt_handlers()
+  {
+    if (installed)
+      return;
+    installed = true;
+    struct sigaction action;
+    std::memset(&action, 0, sizeof action);
+    action.sa_handler = on_signal;
+    sigemptyset(&action.sa_mask);
+    action.sa_flags = SA_RESTART;
+    sigaction(SIGTERM, &action, nullptr);
+    sigaction(SIGINT, &action, nullptr);
+  }
+
+  int
+  interrupt_signal()
+  {
+    return received;
+  }
+
+  int
+  interrupt_exit_code(int signal)
+  {
+    return 128 + signal;
+  }
+
+  void
+  throw_if_interrupted(const std::string &where)
+  {
+    if (received)
+      throw Interrupted("interrupted by signal " + std::to_string(int(received)) +
+                        (received == SIGTERM ? " (SIGTERM)"
+                         : received == SIGINT ? " (SIGINT)"
+                                              : "") +
+                        ": " + where);
+  }
+
+  InterruptPolling::InterruptPolling()
+  {
+    ++polling;
+  }
+
+  InterruptPolling::~InterruptPolling()
+  {
+    --polling;
+  }
+
+  void
+  register_temporary(const std::string &path)
+  {
+    if (path.size() >= max_path)
+      return;
+    for (int i = 0; i < max_temporaries; ++i)
+      if (!temporary_used[i])
+        {
+          std::memcpy(temporaries[i], path.c_str(), path.size() + 1);
+          temporary_used[i] = 1;
+          return;
+        }
+  }
+
+  void
+  unregister_temporary(const std::string &path)
+  {
+    for (int i = 0; i < max_temporaries; ++i)
+      if (temporary_used[i] && path == temporaries[i])
+        {
+          temporary_used[i] = 0;
+          return;
+        }
+  }
+
+  void
+  set_interrupt_record(const std::string &path, const std::string &text)
+  {
+    record_set = 0;
+    if (path.empty() || path.size() >= max_path || text.size() >= sizeof record_text)
+      return;
+    std::memcpy(record_path, path.c_str(), path.size() + 1);
+    std::memcpy(record_text, text.c_str(), text.size() + 1);
+    record_set = 1;
+  }
+
+  void
+  write_interrupt_record(int signal)
+  {
+    write_record(signal);
+  }
+} // namespace cocoa

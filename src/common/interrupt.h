@@ -1,0 +1,72 @@
+// SIGTERM and SIGINT (what a batch system sends before it kills a job, and
+// Ctrl-C). Outside a stage that can stop cleanly, a signal removes the
+// temporaries of the files being written, writes the prepared record of
+// what was interrupted and ends the process at once with exit code
+// 128 + signal (143 for SIGTERM, 130 for SIGINT). Inside an
+// InterruptPolling scope the signal only sets a flag: the stage polls it at
+// safe points, writes its checkpoint and throws Interrupted, and the program
+// exits with the same code after recording the interruption.
+#pragma once
+
+#include "common/error.h"
+
+#include <string>
+
+namespace cocoa
+{
+  /// Install the handlers (once, at the start of main; idempotent).
+  void
+  install_interrupt_handlers();
+
+  /// The signal received so far (0: none).
+  int
+  interrupt_signal();
+
+  /// The exit code of a run ended by @p signal: 128 + signal.
+  int
+  interrupt_exit_code(int signal);
+
+  /// Thrown by a stage that stopped at a signal (after its checkpoint).
+  class Interrupted : public RunError
+  {
+  public:
+    explicit Interrupted(const std::string &message)
+      : RunError(message)
+    {}
+  };
+
+  /// If a signal was received, throw Interrupted ("interrupted by signal
+  /// 15 (SIGTERM): " and @p where).
+  void
+  throw_if_interrupted(const std::string &where);
+
+  /// While alive, a signal only sets the flag (the code in the scope polls
+  /// it); scopes nest.
+  class InterruptPolling
+  {
+  public:
+    InterruptPolling();
+    ~InterruptPolling();
+    InterruptPolling(const InterruptPolling &) = delete;
+    InterruptPolling &
+    operator=(const InterruptPolling &) = delete;
+  };
+
+  /// A temporary file that the immediate exit removes (AtomicFile registers
+  /// its temporaries). At most a few dozen are open at a time.
+  void
+  register_temporary(const std::string &path);
+  void
+  unregister_temporary(const std::string &path);
+
+  /// The file written when a signal ends the run (at once or after a
+  /// checkpoint): @p path gets @p text followed by the signal's number and
+  /// a closing brace ("" clears the record). @p text is a JSON object left
+  /// open: {"stage": "dem", "signal": 
+  void
+  set_interrupt_record(const std::string &path, const std::string &text);
+
+  /// Write the record now, for @p signal (after a stage stopped cleanly).
+  void
+  write_interrupt_record(int signal);
+} // namespace cocoa

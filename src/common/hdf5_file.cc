@@ -1,6 +1,7 @@
 #include "common/hdf5_file.h"
 
 #include "common/error.h"
+#include "common/file_integrity.h"
 #include "common/provenance.h"
 
 #include <hdf5.h>
@@ -30,6 +31,32 @@ namespace cocoa
       H5Aclose(attr);
       H5Sclose(space);
       H5Tclose(type);
+    }
+
+    /// Creation properties of a dataset of shape @p dims: chunked (chunks of
+    /// at most 1 MiB) with HDF5's Fletcher32 checksum on each chunk, which
+    /// H5Dread verifies; an empty dataset is stored contiguous (no data).
+    hid_t
+    checksummed_layout(const std::vector<hsize_t> &dims, std::size_t element_bytes)
+    {
+      const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+      std::size_t n    = 1;
+      for (auto d : dims)
+        n *= d;
+      if (n == 0 || dims.empty())
+        return dcpl;
+      std::vector<hsize_t> chunk = dims;
+      const std::size_t    limit = (std::size_t(1) << 20) / element_bytes;
+      for (std::size_t d = 0; d < chunk.size(); ++d)
+        while (n > limit && chunk[d] > 1)
+          {
+            n /= chunk[d];
+            chunk[d] = (chunk[d] + 1) / 2;
+            n *= chunk[d];
+          }
+      check(H5Pset_chunk(dcpl, int(chunk.size()), chunk.data()), "setting a chunk size");
+      check(H5Pset_fletcher32(dcpl), "setting the Fletcher32 filter");
+      return dcpl;
     }
   } // namespace
 
@@ -76,13 +103,9 @@ namespace cocoa
     const hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
     H5Pset_create_intermediate_group(lcpl, 1);
     const hid_t space = H5Screate_simple(dims.size(), dims.data(), nullptr);
-    const hid_t dset  = H5Dcreate2(file,
-                                  name.c_str(),
-                                  H5T_NATIVE_DOUBLE,
-                                  space,
-                                  lcpl,
-                                  H5P_DEFAULT,
-                                  H5P_DEFAULT);
+    const hid_t dcpl  = checksummed_layout(dims, sizeof(double));
+    const hid_t dset  = H5Dcreate2(file, name.c_str(), H5T_NATIVE_DOUBLE, space, lcpl, dcpl, H5P_DEFAULT);
+    H5Pclose(dcpl);
     if (dset < 0)
       throw RunError("Cannot create dataset '" + name + "' in '" + path + "'.");
     if (n > 0)
@@ -105,13 +128,9 @@ namespace cocoa
     const hid_t          lcpl = H5Pcreate(H5P_LINK_CREATE);
     H5Pset_create_intermediate_group(lcpl, 1);
     const hid_t space = H5Screate_simple(dims.size(), dims.data(), nullptr);
-    const hid_t dset  = H5Dcreate2(file,
-                                  name.c_str(),
-                                  H5T_NATIVE_LLONG,
-                                  space,
-                                  lcpl,
-                                  H5P_DEFAULT,
-                                  H5P_DEFAULT);
+    const hid_t dcpl  = checksummed_layout(dims, sizeof(long long));
+    const hid_t dset  = H5Dcreate2(file, name.c_str(), H5T_NATIVE_LLONG, space, lcpl, dcpl, H5P_DEFAULT);
+    H5Pclose(dcpl);
     if (dset < 0)
       throw RunError("Cannot create dataset '" + name + "' in '" + path + "'.");
     if (!data.empty())
@@ -152,6 +171,7 @@ namespace cocoa
   H5Reader::H5Reader(const std::string &path)
     : path(path)
   {
+    verify_file(path);
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
     if (H5Fis_hdf5(path.c_str()) <= 0)
       throw InputError("'" + path +
@@ -218,7 +238,9 @@ namespace cocoa
     H5Dclose(dset);
     if (status < 0)
       throw InputError("Cannot read dataset '" + name + "' in '" + path +
-                       "' (truncated file?).");
+                       "': the file is truncated or damaged (a Fletcher32 checksum of "
+                       "its data does not match, or data is missing); rerun the stage "
+                       "that wrote it.");
     return a;
   }
 

@@ -1,5 +1,6 @@
 # The coupling between stages and the pipeline driver (`cocoa FILE.prm`).
 add_library(cocoa_coupling STATIC
+  box_placement.cc
   collective_error.cc
   dem_bins_stage.cc
   dem_launches.cc
@@ -12,6 +13,7 @@ add_library(cocoa_coupling STATIC
   local_gravity.cc
   parameter_tools.cc
   pipeline.cc
+  run_identity.cc
   run_summary.cc
   surface_history.cc)
 target_link_libraries(cocoa_coupling cocoa_wave cocoa_dem cocoa_dispersion cocoa_photometry

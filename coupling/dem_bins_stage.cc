@@ -3,15 +3,19 @@
 #include "common/error.h"
 #include "common/hash.h"
 #include "common/hdf5_file.h"
+#include "common/interrupt.h"
 #include "common/output_directory.h"
 #include "common/progress.h"
+#include "coupling/box_placement.h"
 #include "coupling/collective_error.h"
 #include "coupling/floor_stage.h"
 #include "coupling/parameter_tools.h"
+#include "coupling/run_identity.h"
 #include "dem/stage.h"
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -133,6 +137,40 @@ namespace cocoa::coupling
       std::chrono::steady_clock::time_point start;
     };
 
+    /// The node name of every rank of @p comm (collective).
+    std::vector<std::string>
+    host_names(MPI_Comm comm)
+    {
+      char name[MPI_MAX_PROCESSOR_NAME] = {};
+      int  n                            = 0;
+      MPI_Get_processor_name(name, &n);
+      int size = 1;
+      MPI_Comm_size(comm, &size);
+      std::vector<char> all(std::size_t(size) * MPI_MAX_PROCESSOR_NAME);
+      MPI_Allgather(name, MPI_MAX_PROCESSOR_NAME, MPI_CHAR, all.data(), MPI_MAX_PROCESSOR_NAME,
+                    MPI_CHAR, comm);
+      std::vector<std::string> hosts;
+      for (int r = 0; r < size; ++r)
+        hosts.emplace_back(all.data() + std::size_t(r) * MPI_MAX_PROCESSOR_NAME);
+      return hosts;
+    }
+
+    std::string
+    rank_list(const std::vector<int> &ranks)
+    {
+      std::string s;
+      for (std::size_t i = 0; i < ranks.size() && i < 8; ++i)
+        s += (i ? ", " : "") + std::to_string(ranks[i]);
+      return s + (ranks.size() > 8 ? ", ..." : "");
+    }
+
+    std::size_t
+    distinct(std::vector<std::string> v)
+    {
+      std::sort(v.begin(), v.end());
+      return std::size_t(std::unique(v.begin(), v.end()) - v.begin());
+    }
+
     struct Job
     {
       FloorBin    bin;
@@ -163,22 +201,20 @@ namespace cocoa::coupling
             j.end_time = b.delay + (b.window_end - b.window_start) + s.flight_time;
             jobs.push_back(j);
           }
-      // Threads per box: 'DEM/Threads', or the node's cores shared by the
-      // ranks on it.
-      long threads = p.get_integer("DEM/Threads");
-      if (threads == 0)
-        {
-          MPI_Comm node;
-          MPI_Comm_split_type(ctx.comm, MPI_COMM_TYPE_SHARED, rank, MPI_INFO_NULL, &node);
-          int on_node = 1;
-          MPI_Comm_size(node, &on_node);
-          MPI_Comm_free(&node);
-          threads = std::max(1L, long(std::thread::hardware_concurrency()) / on_node);
-        }
-      const int groups = std::max(1, std::min<int>(size, int(jobs.size())));
-      const int group  = rank % groups;
-      MPI_Comm  comm;
-      MPI_Comm_split(ctx.comm, group, rank, &comm);
+      // The box leaders spread over the nodes; threads per box from
+      // DEM/Threads, OMP_NUM_THREADS, SLURM_CPUS_PER_TASK or the node's
+      // cores shared by its leaders (coupling/box_placement.h).
+      const std::vector<std::string> hosts = host_names(ctx.comm);
+      const BoxPlacement place  = place_boxes(hosts, int(jobs.size()));
+      const int          groups = place.groups;
+      const int          group  = place.group[rank];
+      const char *       omp = std::getenv("OMP_NUM_THREADS"), *slurm = std::getenv("SLURM_CPUS_PER_TASK");
+      const long threads = box_threads(p.get_integer("DEM/Threads"), omp ? omp : "", slurm ? slurm : "",
+                                       std::thread::hardware_concurrency(),
+                                       leaders_on_node(place, hosts, rank));
+      MPI_Comm comm;
+      // The leader first: rank 0 of the group's communicator runs its boxes.
+      MPI_Comm_split(ctx.comm, group, place.leader[group] == rank ? 0 : rank + 1, &comm);
       int grank = 0;
       MPI_Comm_rank(comm, &grank);
       // Longest boxes first, each to the group with the least work so far.
@@ -197,13 +233,18 @@ namespace cocoa::coupling
         }
       if (ctx.verbose)
         std::cout << "dem: " << jobs.size() << " boxes (" << bins.size() - jobs.size()
-                  << " bins skipped by the floor stage) on " << groups << " group(s) of ranks, "
-                  << threads << " thread(s) per box; each box runs its floor table plus "
+                  << " bins skipped by the floor stage) on " << groups << " group(s) of ranks "
+                  << "led by ranks " << rank_list(place.leader) << " on "
+                  << distinct(hosts) << " node(s), " << threads
+                  << " thread(s) per box on rank 0's node; each box runs its floor table plus "
                   << s.flight_time << " s" << std::endl;
 
       std::vector<double> wall(jobs.size(), 0.0), skipped(jobs.size(), 0.0);
       int         kind = no_failure;
       std::string message;
+      // A signal stops each group's box cleanly after a step (its
+      // checkpoint written) and every rank here, none at once.
+      const InterruptPolling polling;
       for (std::size_t i : order)
         {
           if (owner[i] != group || kind != no_failure)
@@ -211,6 +252,7 @@ namespace cocoa::coupling
           const Job &j = jobs[i];
           try
             {
+              throw_if_interrupted("the dem stage, before the box " + j.bin.name());
               ParameterHandler h;
               declare_common(h, j.dir);
               dem::make_stage().declare(h);
@@ -230,7 +272,12 @@ namespace cocoa::coupling
               set_entry(h, "DEM/Threads", std::to_string(threads));
               const std::string text =
                 parameters_as_text(h) + "# input " + j.table + " " + hash_file(j.table) + "\n";
-              const std::string hash = hash_string("dem\n" + text);
+              // A box's identity: its physics, not its folder, its table's
+              // path or its thread count (a job resubmitted elsewhere, on
+              // another node shape, reuses finished boxes and checkpoints).
+              const std::string identity = run_identity(
+                text, {{j.dir, "<box>"}, {table_dir.string(), "<floor>"}});
+              const std::string hash = hash_string("dem\n" + identity);
               const bool        root = grank == 0;
               if (OutputDirectory::is_complete(j.dir, "dem", hash))
                 {
@@ -254,7 +301,7 @@ namespace cocoa::coupling
               const Parameters bp(h, p.origin());
               const Stage      box = dem::make_stage();
               box.check(bp, ctx.system);
-              OutputDirectory out(j.dir, "dem", text, comm, true);
+              OutputDirectory out(j.dir, "dem", text, comm, true, identity);
               {
                 std::unique_ptr<BoxLog> capture;
                 if (root && !s.terminal)

@@ -5,6 +5,7 @@
 #include "common/cpu_check.h"
 #include "common/data_directory.h"
 #include "common/hash.h"
+#include "common/interrupt.h"
 #include "common/provenance.h"
 #include "common/version.h"
 #include "common/json.h"
@@ -15,6 +16,7 @@
 #include "coupling/ejecta_stage.h"
 #include "coupling/floor_stage.h"
 #include "coupling/parameter_tools.h"
+#include "coupling/run_identity.h"
 #include "coupling/run_summary.h"
 #include "dispersion/dispersion_stage.h"
 #include "photometry/photometry_stage.h"
@@ -22,7 +24,10 @@
 
 #include <deal.II/base/mpi.h>
 
+#include <nlohmann/json.hpp>
+
 #include <chrono>
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -275,6 +280,17 @@ namespace cocoa::coupling
       throw_first_failure(kind, message, ctx.comm);
     }
 
+    /// Collective: if any rank has received a signal (one that came while
+    /// a stage polled for it, after its last check), stop every rank.
+    void
+    stop_if_interrupted(MPI_Comm comm, const std::string &where)
+    {
+      int mine = interrupt_signal(), any = 0;
+      MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_MAX, comm);
+      if (any)
+        throw Interrupted("interrupted by signal " + std::to_string(any) + ": " + where);
+    }
+
     /// Record a step's wall time in pipeline_timing.csv (rank 0).
     void
     record_time(const std::string &dir, const std::string &step, double seconds)
@@ -318,6 +334,7 @@ namespace cocoa::coupling
     dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
     check_cpu();
     export_data_directory();
+    install_interrupt_handlers();
     MPI_Comm   comm = MPI_COMM_WORLD;
     const bool root = dealii::Utilities::MPI::this_mpi_process(comm) == 0;
     try
@@ -408,12 +425,22 @@ namespace cocoa::coupling
             return 0;
           }
 
-        const auto start      = std::chrono::steady_clock::now();
-        bool       rerun_rest = false, past_only = false;
+        const auto        start       = std::chrono::steady_clock::now();
+        const std::string interrupted = dir + "/interrupted.json";
+        if (root && fs::exists(interrupted))
+          std::cout << "cocoa: the last run was interrupted (" << interrupted
+                    << "): " << read_text_file(interrupted) << std::flush;
+        bool rerun_rest = false, past_only = false;
         for (const auto &step : all)
           {
             if (past_only)
               break; // --only: the later stages are left as they are
+            const std::string sdir = dir + "/" + step.name;
+            if (root) // what a signal records (common/interrupt.h)
+              set_interrupt_record(interrupted, "{\"stage\": " + nlohmann::json(step.name).dump() +
+                                                  ", \"folder\": " + nlohmann::json(sdir).dump() +
+                                                  ", \"signal\": ");
+            stop_if_interrupted(comm, "the pipeline, before the stage " + step.name);
             const Stage      stage = step.make();
             ParameterHandler sp;
             step_parameters(step, stage, prm, p, dir, sp, true);
@@ -432,8 +459,10 @@ namespace cocoa::coupling
                 MPI_Bcast(inputs.data(), n, MPI_CHAR, 0, comm);
                 text += inputs;
               }
-            const std::string hash = hash_string(step.name + "\n" + text);
-            const std::string sdir = dir + "/" + step.name;
+            // The same physics in another folder or on other threads is the
+            // same run (a resubmitted job reuses it).
+            const std::string identity = run_identity(text, {{dir, "<output>"}});
+            const std::string hash     = hash_string(step.name + "\n" + identity);
             if (!only.empty() && step.name != only)
               {
                 if (!OutputDirectory::is_complete(sdir, step.name, hash))
@@ -463,7 +492,7 @@ namespace cocoa::coupling
             const auto       t0 = std::chrono::steady_clock::now();
             const Parameters sparams(sp, source);
             stage.check(sparams, system); // now with its input files
-            OutputDirectory out(sdir, step.name, text, comm, true);
+            OutputDirectory out(sdir, step.name, text, comm, true, identity);
             if (root)
               write_file_atomically(out.file("system.json"), system.summary_json());
             RunContext ctx{comm, sparams, system, out, root};
@@ -479,8 +508,11 @@ namespace cocoa::coupling
               }
           }
 
+        set_interrupt_record("", "");
         if (root)
           {
+            std::error_code ec;
+            fs::remove(interrupted, ec); // every stage this run reached is complete
             const std::string summary = dir + "/report/summary.json";
             std::cout << "cocoa: summary of " << dir << "\n";
             if (fs::exists(summary))
@@ -517,6 +549,15 @@ namespace cocoa::coupling
       }
     catch (const RunError &e)
       {
+        // (a stage's Interrupted reaches here as a RunError of every rank)
+        if (dynamic_cast<const Interrupted *>(&e) || interrupt_signal())
+          {
+            const int signal = interrupt_signal() ? interrupt_signal() : SIGTERM;
+            if (root)
+              write_interrupt_record(signal);
+            report_error("cocoa", "interrupted", e.what(), comm);
+            return interrupt_exit_code(signal);
+          }
         report_error("cocoa", "run failed", e.what(), comm);
         return 3;
       }

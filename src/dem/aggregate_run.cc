@@ -245,7 +245,7 @@ namespace cocoa::dem
       }
 
     const unsigned long total = n_i + n_l;
-    Progress            progress("dem", total, verbose, c.progress_interval);
+    Progress            progress("dem", total, verbose, c.progress_interval, done_steps);
     auto after_step = [&](Simulation &sm) {
       const double t  = sm.time();
       const double dt = sm.config().dt;

@@ -211,6 +211,15 @@ namespace cocoa::dem
     declare(prm, D + "Checkpoint/Resume", "true", Patterns::Bool(), "-",
             "If the output directory holds a checkpoint of this same run, "
             "continue from it (rerun the same command after a crash).");
+    declare(prm, D + "Checkpoint/At signal", "true", Patterns::Bool(), "-",
+            "At SIGTERM or SIGINT (a batch system's warning before it kills the "
+            "job, Ctrl-C), write a checkpoint after the current step and stop "
+            "(exit code 128 + signal): no work is lost, but the resumed run "
+            "rebuilds its neighbour list at another step than an uninterrupted "
+            "run, so its grains differ from that run's at round-off (which the "
+            "grain dynamics amplifies). false: stop without one; the resumed "
+            "run continues from the last periodic checkpoint (Interval) bit for "
+            "bit like an uninterrupted run.");
   }
 
   BoxConfig
@@ -339,6 +348,7 @@ namespace cocoa::dem
                                    "components zero).");
     c.checkpoint_interval = p.non_negative(D + "Checkpoint/Interval");
     c.resume              = p.get_bool(D + "Checkpoint/Resume");
+    c.checkpoint_at_signal = p.get_bool(D + "Checkpoint/At signal");
 
     // The packing depends on these entries only. The damping constants of
     // the run are not among them: damping does not change which

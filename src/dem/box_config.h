@@ -72,6 +72,7 @@ namespace cocoa::dem
     double             end_time = 0; ///< (the latest end with launch removal) [s]
     double             checkpoint_interval = 0;
     bool               resume = true;
+    bool               checkpoint_at_signal = true;
     double             v_max  = 2;
     double             packing_v_max = 2; ///< impact speed of the packing's step [m/s]
     double             safety = 0.2, steps_per_collision = 20;

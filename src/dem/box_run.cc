@@ -2,6 +2,7 @@
 
 #include "common/error.h"
 #include "common/hdf5_file.h"
+#include "common/interrupt.h"
 #include "common/progress.h"
 #include "dem/checkpoint.h"
 #include "dem/floor_table.h"
@@ -22,6 +23,27 @@
 
 namespace cocoa::dem
 {
+  namespace
+  {
+    /// At a signal: write the checkpoint (DEM/Checkpoint/At signal) and
+    /// throw Interrupted saying where the run stopped and how to go on.
+    void
+    stop_at_signal(const Simulation &s, const std::string &checkpoint, const BoxConfig &c,
+                   const std::function<void()> &write)
+    {
+      std::string what = "the DEM box stopped after step " + std::to_string(s.step()) + " (t = " +
+                         std::to_string(s.time()) + " s); ";
+      if (c.checkpoint_at_signal && c.resume)
+        {
+          write();
+          what += "checkpoint written to " + checkpoint + ": rerun the same command to continue";
+        }
+      else
+        what += "no checkpoint written at the signal (DEM/Checkpoint/At signal = false): a "
+                "rerun continues from the last periodic checkpoint, if any";
+      throw_if_interrupted(what);
+    }
+  } // namespace
   namespace
   {
     /// 99th percentile of z + r of the grains that are not glued [m].
@@ -57,11 +79,26 @@ namespace cocoa::dem
       log << "dem: " << c.limit.describe() << "; step in use " << c.sim.dt
           << " s; " << c.sim.threads << " thread(s)" << std::endl;
 
-    // The packing: reuse or make.
+    // The packing: reuse or make. The output folder's own packing.h5, left
+    // by a run with other grain, box, contact or packing entries, is made
+    // anew (a packing given from elsewhere must match: read_packing).
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const bool      own_packing = !c.packing.file.empty() &&
+                             fs::equivalent(c.packing.file, out.path("packing.h5"), ec);
+    if (own_packing && stored_packing_hash(c.packing.file) != c.packing_hash)
+      {
+        if (verbose)
+          log << "dem: the packing " << c.packing.file << " was made with other entries: "
+              << "making it anew" << std::endl;
+        fs::remove(c.packing.file);
+      }
     Packing packing;
     if (!c.packing.file.empty() && std::filesystem::exists(c.packing.file))
       {
         packing = read_packing(c.packing.file, c.packing_hash, c.grains.density);
+        if (own_packing)
+          out.file("packing.h5"); // listed, so that a later run replacing it removes it
         if (verbose)
           log << "dem: packing read from " << c.packing.file << std::endl;
       }
@@ -172,7 +209,7 @@ namespace cocoa::dem
     const unsigned long nc    = steps_of(c.checkpoint_interval, dt);
     const unsigned long nr    = c.removal.enabled ? steps_of(c.removal.check_interval, dt) : 0;
     bool                ended = false; // by the launch removal's end criterion
-    Progress progress("dem", total, verbose, c.output.progress_interval);
+    Progress progress("dem", total, verbose, c.output.progress_interval, start_step);
     auto after_step = [&](Simulation &s) {
       launches.update(s);
       const unsigned long k = s.step();
@@ -185,6 +222,13 @@ namespace cocoa::dem
         quantiles.record(s);
       if (ns && k % ns == 0 && k < total)
         snapshots.write(out, s.grains(), s.time());
+      // At a signal, after everything of step k that the periodic
+      // checkpoint also comes after (a box that just ended completes).
+      if (interrupt_signal() && !ended)
+        stop_at_signal(s, checkpoint, c, [&] {
+          write_checkpoint(checkpoint, out.parameter_hash(), s, quantiles, launches, snapshots,
+                           removal);
+        });
       if (nc && k % nc == 0 && k < total && !ended)
         {
           write_checkpoint(checkpoint, out.parameter_hash(), s, quantiles,

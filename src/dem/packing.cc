@@ -2,6 +2,7 @@
 
 #include "common/error.h"
 #include "common/hdf5_file.h"
+#include "common/interrupt.h"
 #include "common/output_directory.h"
 #include "common/progress.h"
 #include "dem/radius_distribution.h"
@@ -32,6 +33,9 @@ namespace cocoa::dem
       while (true)
         {
           sim.advance(chunk);
+          // A packing has no checkpoint: a signal stops it (made anew by
+          // the resumed run).
+          throw_if_interrupted("the DEM packing (" + phase + ") stopped; no packing written");
           e = sim.grains().kinetic_energy() / n;
           std::ostringstream os;
           os << "mean kinetic energy per grain " << e << " J (quiet below "
@@ -195,13 +199,20 @@ namespace cocoa::dem
     f.commit();
   }
 
+  std::string
+  stored_packing_hash(const std::string &path)
+  {
+    const H5Reader h5(path);
+    return h5.has_attribute("packing_hash") ? h5.string_attribute("packing_hash") : "";
+  }
+
   Packing
   read_packing(const std::string &path, const std::string &expected_hash,
                double density)
   {
     H5Reader h5(path);
     Packing  p;
-    p.hash = h5.has_attribute("packing_hash") ? h5.string_attribute("packing_hash") : "";
+    p.hash = stored_packing_hash(path);
     if (p.hash != expected_hash)
       throw InputError("The packing '" + path +
                        "' was made with other grain, box, contact or packing "

@@ -40,6 +40,10 @@ namespace cocoa::dem
   void
   write_packing(const std::string &path, const Packing &p);
 
+  /// The packing hash recorded in the packing file @p path ("" if none).
+  std::string
+  stored_packing_hash(const std::string &path);
+
   /// Read a packing; InputError if it is not one or its hash differs. The
   /// grains get the density @p density.
   Packing

@@ -1,6 +1,7 @@
 #include "dem/stage.h"
 
 #include "common/error.h"
+#include "common/interrupt.h"
 #include "dem/aggregate_config.h"
 #include "dem/aggregate_run.h"
 #include "dem/box_config.h"
@@ -102,6 +103,8 @@ namespace cocoa::dem
           return;
         }
       const BoxConfig c = read_box(ctx.parameters);
+      // A signal stops the box cleanly after a step, on every rank.
+      const InterruptPolling polling;
       on_rank_zero(ctx.comm, [&] { run_box(c, ctx.system, ctx.output, ctx.verbose); });
     };
     return s;

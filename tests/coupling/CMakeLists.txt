@@ -1,6 +1,8 @@
 # Coupling and pipeline tests (doc/pipeline.md, "Verification").
 cocoa_unit_test(NAME coupling_floor SOURCES test_floor.cc LIBS cocoa_coupling)
 cocoa_unit_test(NAME coupling_ejecta SOURCES test_ejecta.cc LIBS cocoa_coupling)
+cocoa_unit_test(NAME coupling_run_identity SOURCES test_run_identity.cc LIBS cocoa_coupling)
+cocoa_unit_test(NAME coupling_box_placement SOURCES test_box_placement.cc LIBS cocoa_coupling)
 
 # The pipeline on a tiny configuration: skip/rerun logic, --from, --only,
 # resuming an interrupted run, bad input (about 2-3 minutes on 2 cores).
@@ -22,3 +24,21 @@ add_test(NAME coupling.collective_error
          COMMAND ${COCOA_MPIEXEC} -np 2 $<TARGET_FILE:test_coupling_collective_error>)
 set_tests_properties(coupling.collective_error PROPERTIES LABELS "quick;unit"
                      ENVIRONMENT "${COCOA_TEST_ENV}")
+# Exchange files verified when read (checksums in the manifests) and runs
+# identified by their physics, on a copy of that run (doc/cluster.md).
+cocoa_script_test(NAME coupling.integrity NP 2
+  COMMAND ${COCOA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_integrity.py)
+set_tests_properties(coupling.integrity PROPERTIES FIXTURES_REQUIRED tiny_pipeline TIMEOUT 600)
+# SIGTERM in a DEM box and in the wave stage, then resume (doc/cluster.md).
+cocoa_script_test(NAME coupling.signals NP 2
+  COMMAND ${COCOA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_signals.py)
+set_tests_properties(coupling.signals PROPERTIES FIXTURES_REQUIRED tiny_pipeline TIMEOUT 900)
+# The job scripts of tools/slurm/ run locally as doc/cluster.md shows them.
+cocoa_script_test(NAME coupling.job_scripts NP 2
+  COMMAND ${COCOA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_job_scripts.py)
+set_tests_properties(coupling.job_scripts PROPERTIES FIXTURES_REQUIRED tiny_pipeline TIMEOUT 900)
+# Fault tests: kill -9 at random moments and resume, damaged exchange files,
+# a full disk (label long; several minutes).
+cocoa_script_test(NAME coupling.faults NP 2 LABELS long
+  COMMAND ${COCOA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_faults.py)
+set_tests_properties(coupling.faults PROPERTIES FIXTURES_REQUIRED tiny_pipeline TIMEOUT 3600)

@@ -91,9 +91,8 @@ expect("floor change: rerun", started(log), STAGES[1:])
 # first finished box; the same command resumes without redoing that box.
 # The longer flight changes every box's hash and makes each tiny box take
 # seconds, so that the kill lands while boxes are still to run (the tiny
-# boxes otherwise finish in a blink). It leaves the packings valid (a change
-# of grain or contact entries here would leave a resumed box's packing.h5
-# behind for the final run: a known limitation, doc/pipeline.md).
+# boxes otherwise finish in a blink). (A later run with other grain or
+# contact entries remakes a resumed box's packing: coupling.signals.)
 args = ["--set", "Dispersion/Early phase/Series step=20", "--set", "Coupling/Floor/Taper=0.03",
         "--set", "Coupling/DEM/Flight time=3"]
 p = subprocess.Popen(command(*args), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,

@@ -1,0 +1,54 @@
+// A run's identity: the same physics in other folders or on other thread
+// counts is the same run; any physical entry or input changes it.
+#include "coupling/run_identity.h"
+
+#include <gtest/gtest.h>
+
+using cocoa::coupling::run_identity;
+
+namespace
+{
+  std::string
+  box(const std::string &root, int threads, double young = 1e7, const std::string &table = "ab")
+  {
+    return "set Output directory = " + root + "/dem/theta_030.0\n"
+           "subsection DEM\n"
+           "  set Threads = " + std::to_string(threads) + "\n"
+           "  subsection Contact\n"
+           "    set Young modulus = " + std::to_string(young) + "\n"
+           "  end\n"
+           "  subsection Floor\n"
+           "    set Table file    = " + root + "/floor/theta_030.0.csv\n"
+           "  end\n"
+           "end\n"
+           "# input " + root + "/floor/theta_030.0.csv " + table + "\n";
+  }
+
+  std::string
+  identity(const std::string &text, const std::string &root)
+  {
+    return run_identity(text, {{root, "<output>"}});
+  }
+} // namespace
+
+TEST(RunIdentity, FoldersAndThreadsDoNotCount)
+{
+  const std::string a = identity(box("/scratch/a/results", 1), "/scratch/a/results");
+  EXPECT_EQ(a, identity(box("/home/u/run2", 8), "/home/u/run2"));
+  EXPECT_EQ(a.find("Threads"), std::string::npos);
+  EXPECT_NE(a.find("set Table file    = <output>/floor/theta_030.0.csv"), std::string::npos) << a;
+  EXPECT_NE(a.find("# input <output>/floor/theta_030.0.csv ab"), std::string::npos) << a;
+  // A folder that only starts like the root is not the root.
+  EXPECT_NE(identity("set File = /scratch/a/results2/x\n", "/scratch/a/results"),
+            identity("set File = /scratch/b/results2/x\n", "/scratch/b/results"));
+}
+
+TEST(RunIdentity, PhysicsAndInputsCount)
+{
+  const std::string a = identity(box("r", 1), "r");
+  EXPECT_NE(a, identity(box("r", 1, 2e7), "r"));      // a contact modulus
+  EXPECT_NE(a, identity(box("r", 1, 1e7, "cd"), "r")); // the table's contents
+  // A Threads entry of another section is physics as far as we know.
+  EXPECT_NE(identity("subsection Wave\n  set Threads = 1\nend\n", "r"),
+            identity("subsection Wave\n  set Threads = 2\nend\n", "r"));
+}

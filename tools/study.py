@@ -3,7 +3,7 @@
 "stage": "dem" in the study file, of the DEM box: tools/dem_study.py).
 
 usage: tools/study.py STUDY.json [--bin BUILD/bin] [--out DIR] [--np N]
-                       [--launcher "PREFIX"]
+                       [--launcher "PREFIX"] [--task K]
 
 A study file (prm/studies/*.json) names a base .prm, overrides common to all
 runs, and a list of runs, each with its own --set overrides and a value (the
@@ -63,6 +63,10 @@ def main():
     ap.add_argument("--launcher", default=os.environ.get("COCOA_LAUNCHER", ""),
                     help="words put before mpirun for each run (e.g. 'flock /tmp/lock' to "
                          "queue the runs behind other jobs; default $COCOA_LAUNCHER)")
+    ap.add_argument("--task", type=int, default=None,
+                    help="run only the study's K-th run (1-based; a job array's task: "
+                         "tools/slurm/cocoa-study-array.sbatch) and stop; a later call "
+                         "without --task skips the complete runs and writes the tables")
     a = ap.parse_args()
     st = json.load(open(a.study))
     for key in ("name", "base", "runs"):
@@ -82,7 +86,11 @@ def main():
         mpirun.insert(1, "--allow-run-as-root")
     mpirun = a.launcher.split() + mpirun
     tables = {}
+    if a.task is not None and not 1 <= a.task <= len(st["runs"]):
+        sys.exit(f"study: --task {a.task}: the study has runs 1 to {len(st['runs'])}")
     for k, run in enumerate(st["runs"]):
+        if a.task is not None and k + 1 != a.task:
+            continue
         name = run["name"]
         rdir = os.path.join(out, name)
         sets = list(st.get("common", [])) + list(run["set"])
@@ -106,6 +114,8 @@ def main():
                 json.dump({"set": sets}, f)
             os.replace(marker + ".tmp", marker)
         tables[name] = cp.read_csv(os.path.join(rdir, "theta_bins.csv"))
+    if a.task is not None:
+        return
 
     names = [r["name"] for r in st["runs"]]
     values = [r["value"] for r in st["runs"]]

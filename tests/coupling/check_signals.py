@@ -122,9 +122,20 @@ def compare(out, ref, what):
         expect(f"{what}: {b} launches.h5 and quantiles.csv equal the reference's", ok)
     expect(f"{what}: ejecta.h5 equals the reference's",
            same_h5(os.path.join(out, "ejecta", "ejecta.h5"), os.path.join(ref, "ejecta", "ejecta.h5")))
-    with open(os.path.join(out, "report", "summary.json")) as f1, \
-         open(os.path.join(ref, "report", "summary.json")) as f2:
-        expect(f"{what}: summary.json equals the reference's", json.load(f1) == json.load(f2))
+    a, b = summary(out), summary(ref)
+    expect(f"{what}: summary.json equals the reference's (without its provenance)", a == b,
+           "\n".join(f"  {k}: {a.get(k)} vs {b.get(k)}" for k in sorted(set(a) | set(b))
+                     if a.get(k) != b.get(k)))
+
+
+def summary(out):
+    """report/summary.json without its provenance (version, revision, the
+    parameters' hash, which covers the output folder, and the UTC time: they
+    differ between any two runs in two folders; doc/exchange.md)."""
+    with open(os.path.join(out, "report", "summary.json")) as f:
+        s = json.load(f)
+    s.pop("provenance", None)
+    return s
 
 
 if not os.path.exists(os.path.join(FIXTURE, "report", "summary.json")):
@@ -155,8 +166,12 @@ expect("interrupted.json is removed once complete", not os.path.exists(rec))
 compare(out, ref, "resumed")
 # The resumed box reused the packing its interrupted run made; a later run
 # with another contact modulus must make its packing anew, not stop on the
-# old one (the stale-packing stop of doc/pipeline.md).
-rc, log = run(out, "--set", "DEM/Checkpoint/At signal=false", "--set", "DEM/Contact/Young modulus=2e7")
+# old one (the stale-packing stop of doc/pipeline.md). (On a copy: the
+# resumed run's results stay as compared above.)
+stiff = os.path.abspath("output/signals_stiffer")
+shutil.rmtree(stiff, ignore_errors=True)
+shutil.copytree(out, stiff)
+rc, log = run(stiff, "--set", "DEM/Checkpoint/At signal=false", "--set", "DEM/Contact/Young modulus=2e7")
 expect("after a resume, other contact entries: the packings are made anew", rc == 0, log)
 
 # SIGTERM in a box with the checkpoint at the signal (the default).

@@ -4,6 +4,7 @@
 #include "common/error.h"
 #include "common/cpu_check.h"
 #include "common/data_directory.h"
+#include "common/file_integrity.h"
 #include "common/hash.h"
 #include "common/interrupt.h"
 #include "common/provenance.h"
@@ -447,12 +448,30 @@ namespace cocoa::coupling
             std::string text = parameters_as_text(sp);
             if (step.inputs)
               {
-                // Rank 0 hashes the input files; every rank needs the text.
-                std::string inputs;
+                // Rank 0 hashes the input files; every rank needs the text,
+                // and stops with rank 0 if an input is damaged (it waited in
+                // the broadcast below while rank 0 had stopped: a hang). An
+                // input its stage recorded is checked against that record
+                // first, so that the message names the file and the stage.
+                std::string inputs, message;
+                int         kind = no_failure;
                 if (root)
-                  for (const auto &f : step.inputs(dir))
-                    inputs += "# input " + f + " " +
-                              (fs::exists(f) ? content_hash(f) : std::string("missing")) + "\n";
+                  try
+                    {
+                      for (const auto &f : step.inputs(dir))
+                        {
+                          if (fs::exists(f))
+                            verify_file(f);
+                          inputs += "# input " + f + " " +
+                                    (fs::exists(f) ? content_hash(f) : std::string("missing")) +
+                                    "\n";
+                        }
+                    }
+                  catch (const std::exception &e)
+                    {
+                      kind = failure_kind(e), message = e.what();
+                    }
+                throw_first_failure(kind, message, comm);
                 int n = int(inputs.size());
                 MPI_Bcast(&n, 1, MPI_INT, 0, comm);
                 inputs.resize(n);

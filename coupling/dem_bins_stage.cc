@@ -327,6 +327,12 @@ namespace cocoa::coupling
               // (any exception: one leaving this loop on some ranks only
               // would leave the others waiting below)
               kind = failure_kind(e), message = e.what();
+              // Each stopped box says where it stopped (the stage's message
+              // is the first rank's only: another box may have been making
+              // its packing, which has no checkpoint).
+              if (grank == 0 && dynamic_cast<const Interrupted *>(&e))
+                std::cout << "cocoa: dem " << jobs[i].bin.name() << ": " << e.what()
+                          << std::endl;
             }
         }
       MPI_Comm_free(&comm);

@@ -65,17 +65,23 @@ def run(out, *extra):
     return p.returncode, p.stdout
 
 
-def interrupt(out, when, *extra, delay=1.0, to="ranks"):
-    """Start the command; `delay` seconds after a line matching `when` send
-    SIGTERM to every rank (what SLURM does at a time limit; mpirun then
-    exits with their code) or to mpirun only (which passes it on to the
-    ranks and itself exits with 1: Open MPI 4.1); returns (exit code, output)."""
+def interrupt(out, when, *extra, delay=1.0, to="ranks", stepping=False):
+    """Start the command; `delay` seconds after a line matching `when` (and,
+    with `stepping`, once some DEM box has written a periodic checkpoint:
+    it is past its packing) send SIGTERM to every rank (what SLURM does at a
+    time limit; mpirun then exits with their code) or to mpirun only (which
+    passes it on to the ranks and itself exits with 1: Open MPI 4.1);
+    returns (exit code, output)."""
     p = subprocess.Popen(command(out, *extra), stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                          text=True, start_new_session=True)
     log = []
     for line in p.stdout:
         log.append(line)
         if re.search(when, line):
+            t0 = time.time()
+            while stepping and time.time() - t0 < 60 and not glob.glob(
+                    os.path.join(out, "dem", "theta_*", "checkpoint.h5")):
+                time.sleep(0.01)
             time.sleep(delay)
             if to == "mpirun":
                 p.send_signal(signal.SIGTERM)
@@ -177,7 +183,7 @@ expect("after a resume, other contact entries: the packings are made anew", rc =
 # SIGTERM in a box with the checkpoint at the signal (the default).
 out = copy("checkpoint")
 rc, log = interrupt(out, r"cocoa: dem theta_\S+ starts", "--set", "DEM/Checkpoint/At signal=true",
-                    to="mpirun")
+                    to="mpirun", stepping=True, delay=0.2)
 expect("SIGTERM to mpirun, checkpoint at the signal: mpirun's exit code 1, the ranks' message",
        rc == 1 and "cocoa: interrupted: interrupted by signal 15" in log, log)
 m = re.search(r"checkpoint written to (\S+checkpoint\.h5)", log)

@@ -5,6 +5,7 @@ add_library(cocoa_dem STATIC
   aggregate_config.cc
   aggregate_packing.cc
   aggregate_run.cc
+  aggregate_stiffness.cc
   box_config.cc
   box_run.cc
   checkpoint.cc

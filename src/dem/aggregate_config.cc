@@ -1,5 +1,7 @@
 #include "dem/aggregate_config.h"
 
+#include "dem/aggregate_stiffness.h"
+
 #include "common/constants.h"
 #include "common/error.h"
 #include "common/hash.h"
@@ -42,8 +44,21 @@ namespace cocoa::dem
             "at its speed, or two of the largest grains meeting at that speed, "
             "overlap at most this fraction of the smallest radius: k_n = m* "
             "v0^2 / (f r_min)^2 (m*: the larger reduced mass). 0: use "
-            "'DEM/Contact/Normal stiffness'. The Hertz law keeps its Young "
-            "modulus (the overlap at v0 is printed).");
+            "'DEM/Contact/Normal stiffness' (or the 'Target P speed'). The "
+            "Hertz law keeps its Young modulus (the overlap at v0 is printed).");
+    declare(prm, A + "Target P speed", "0", P(0), "m/s",
+            "Linear spring-dashpot law: the small-strain P speed of the packed "
+            "material; k_n = rho_g d (v_p / C)^2 (rho_g the grain density, d "
+            "the number-mean grain diameter of DEM/Grains, C the 'P speed "
+            "prefactor'), for the grain contacts and the projectile's alike; "
+            "the time steps follow from it. 0: k_n from the 'Maximum overlap' "
+            "or as given. Needs 'Maximum overlap' = 0.");
+    declare(prm, A + "P speed prefactor", "1.646", P(0), "-",
+            "C of the measured relation v_p = C sqrt(k_n / (rho_g d)) of a "
+            "packed aggregate (a number set by the packing's geometry; "
+            "doc/cross_validation.md, 'Stiffness from the material', has the "
+            "weak-probe measurement of the default, for radii 1-2.5 m with "
+            "n(r) ~ r^-3.5).");
     declare(prm, A + "Gravity/Opening angle", "0.5", P(0, 1), "-",
             "theta of the Barnes-Hut tree: a node of side s whose centre of "
             "mass is delta off its centre acts as a multipole (monopole + "
@@ -172,6 +187,18 @@ namespace cocoa::dem
     // No walls in open space; the wall law is never used.
     k.wall_young = k.young, k.wall_poisson = k.poisson, k.wall_damping = k.damping;
     c.max_overlap = p.get_double(A + "Maximum overlap");
+    c.target_p_speed    = p.get_double(A + "Target P speed");
+    c.p_speed_prefactor = p.positive(A + "P speed prefactor");
+    c.mean_diameter = mean_grain_diameter(c.r_min, c.r_max, c.power_law, c.power_index);
+    if (c.target_p_speed > 0 && k.law != ContactLawType::linear_spring_dashpot)
+      throw p.error(A + "Target P speed",
+                    "sets the stiffness of the linear spring-dashpot law only "
+                    "(DEM/Contact/Law = '" + p.get(D + "Contact/Law") + "'); set it to 0.");
+    if (c.target_p_speed > 0 && c.max_overlap > 0)
+      throw p.error(A + "Target P speed",
+                    "conflicts with 'DEM/Aggregate/Maximum overlap' = " +
+                      p.get(A + "Maximum overlap") +
+                      " (both set k_n): set the maximum overlap to 0.");
     c.skin        = p.positive(D + "Neighbour search/Skin");
     c.safety      = p.get_double(D + "Time/Safety factor");
     c.steps_per_collision       = p.get_double(D + "Time/Steps per collision");
@@ -294,11 +321,19 @@ namespace cocoa::dem
           "DEM/Time/Steps per collision", "DEM/Packing/Seed",
           "DEM/Aggregate/Maximum overlap", "DEM/Aggregate/Gravity/Opening angle",
           "DEM/Aggregate/Gravity/Leaf size", "System/Dimorphos/Radius",
-          "System/Dimorphos/Mass", "System/Projectile/Spacecraft mass",
-          "System/Projectile/Spacecraft speed", "System/Projectile/Kinetic energy fraction",
-          "System/Projectile/Restitution coefficient",
-          "System/Projectile/Momentum enhancement factor", "System/Projectile/Density"})
+          "System/Dimorphos/Mass"})
       key += std::string(e) + "=" + p.get(e) + "\n";
+    // The projectile sets k_n (maximum overlap) and the last packing stage's
+    // step unless k_n comes from the target P speed.
+    if (c.target_p_speed > 0)
+      for (const char *e : {"DEM/Aggregate/Target P speed", "DEM/Aggregate/P speed prefactor"})
+        key += std::string(e) + "=" + p.get(e) + "\n";
+    else
+      for (const char *e :
+           {"System/Projectile/Spacecraft mass", "System/Projectile/Spacecraft speed",
+            "System/Projectile/Kinetic energy fraction", "System/Projectile/Restitution coefficient",
+            "System/Projectile/Momentum enhancement factor", "System/Projectile/Density"})
+        key += std::string(e) + "=" + p.get(e) + "\n";
     for (const char *e : {"Expected packing fraction", "Cloud packing fraction",
                           "Overlap under gravity", "Drag", "Relaxation drag", "Stiffening factor",
                           "Quiet threshold", "Final threshold", "Final relaxation time", "Maximum time",
@@ -318,7 +353,10 @@ namespace cocoa::dem
   AggregateConfig::contacts_for(double rho) const
   {
     ContactSettings k = contact;
-    if (k.law == ContactLawType::linear_spring_dashpot && max_overlap > 0)
+    if (k.law == ContactLawType::linear_spring_dashpot && target_p_speed > 0)
+      k.normal_stiffness =
+        stiffness_for_p_speed(target_p_speed, rho, mean_diameter, p_speed_prefactor);
+    else if (k.law == ContactLawType::linear_spring_dashpot && max_overlap > 0)
       {
         const double m_big = sphere_mass(rho, r_max);
         const double m_eff =
@@ -327,6 +365,16 @@ namespace cocoa::dem
         k.normal_stiffness = m_eff * projectile.speed * projectile.speed / (d * d);
       }
     return k;
+  }
+
+  double
+  AggregateConfig::projectile_overlap(double rho) const
+  {
+    const ContactSettings k = contacts_for(rho);
+    if (k.law != ContactLawType::linear_spring_dashpot)
+      return 0;
+    const double m = reduced(projectile.mass, sphere_mass(rho, r_max));
+    return projectile.speed * std::sqrt(m / k.normal_stiffness);
   }
 
   namespace

@@ -50,6 +50,9 @@ namespace cocoa::dem
     // overlap once the grain density is known (stiffness()).
     ContactSettings contact;
     double          max_overlap = 0.01; ///< at the projectile speed, / r_min (0: k_n as given)
+    double          target_p_speed = 0; ///< [m/s] of the packed material (0: not used)
+    double          p_speed_prefactor = 1.646; ///< C of v_p = C sqrt(k_n / (rho_g d)) [-]
+    double          mean_diameter = 0;  ///< number-mean grain diameter 2 <r> [m]
     double          skin        = 0.1;  ///< [m]
     double          safety = 0.2, steps_per_collision = 20, later_steps_per_collision = 10;
     // Gravity
@@ -85,11 +88,17 @@ namespace cocoa::dem
       return mass / volume;
     }
     /// The contact settings of the run for grain density @p rho: the linear
-    /// law's k_n from the maximum-overlap criterion (if max_overlap > 0):
+    /// law's k_n from the target P speed (if target_p_speed > 0):
+    /// k_n = rho d (v_p / C)^2 (aggregate_stiffness.h); else from the
+    /// maximum-overlap criterion (if max_overlap > 0):
     /// k_n = m* v0^2 / (f r_min)^2, m* the larger reduced mass of
     /// (projectile, largest grain) and (largest grain, largest grain).
     ContactSettings
     contacts_for(double rho) const;
+    /// Largest overlap [m] of the projectile hitting the largest grain
+    /// head-on at its speed with the linear law of @p rho (0 for Hertz).
+    double
+    projectile_overlap(double rho) const;
     /// Step limits of the impact and the later phase at grain density @p rho:
     /// time_step_limit() of the grains, and the collision of the projectile
     /// with the smallest grain.

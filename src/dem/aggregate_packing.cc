@@ -388,7 +388,10 @@ namespace cocoa::dem
         s.contact       = scaled(real, std::min(factor, 1.0));
         lim = time_step_limit(s.contact, c.r_min, rho, c.projectile.speed, c.safety,
                               c.steps_per_collision);
-        s.dt = last ? c.impact_step(rho) : lim.limit;
+        // With k_n from the target P speed the packing does not depend on
+        // the projectile: its last stage takes the grains' own step, so a
+        // probe of another impulse reuses it (issue 17).
+        s.dt = last && c.target_p_speed <= 0 ? c.impact_step(rho) : lim.limit;
         sim->reconfigure(s);
         const double t_cross = R / r_mean * lim.collision;
         std::ostringstream name;

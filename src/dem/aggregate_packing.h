@@ -15,7 +15,8 @@
 //     law, each stage relaxed (with the `Relaxation drag`) for at least two
 //     crossing times (R / r_mean collision durations each) and until the
 //     `Quiet threshold`; the last stage, with the real law and the run's
-//     impact-phase step, until the `Final threshold` or for at most the
+//     impact-phase step (the grains' own step when k_n comes from the
+//     target P speed: then nothing depends on the projectile), until the `Final threshold` or for at most the
 //     `Final relaxation time` (the slow rocking of surface grains under the
 //     weak gravity, periods of hundreds of seconds, cannot be followed at the
 //     real law's step; stated approximation); the rigid-body motion (centre-of-mass velocity and

@@ -131,8 +131,17 @@ namespace cocoa::dem
             << "dem: contacts: "
             << (law == ContactLawType::linear_spring_dashpot ?
                   "linear spring-dashpot, k_n = " + std::to_string(contact.normal_stiffness) +
-                    " N/m (maximum overlap " + std::to_string(c.max_overlap) +
-                    " r_min at " + std::to_string(pj.speed) + " m/s), restitution " +
+                    " N/m (" +
+                    (c.target_p_speed > 0 ?
+                       "target P speed " + std::to_string(c.target_p_speed) +
+                         " m/s, prefactor " + std::to_string(c.p_speed_prefactor) +
+                         ", mean diameter " + std::to_string(c.mean_diameter) + " m" :
+                       c.max_overlap > 0 ? "maximum overlap " + std::to_string(c.max_overlap) +
+                                             " r_min at " + std::to_string(pj.speed) + " m/s" :
+                                           std::string("as given")) +
+                    "; projectile on the largest grain overlaps " +
+                    std::to_string(c.projectile_overlap(rho)) + " m at " +
+                    std::to_string(pj.speed) + " m/s), restitution " +
                     std::to_string(contact.restitution) :
                   "viscoelastic Hertz, Y = " + std::to_string(contact.young) + " Pa")
             << ", friction " << contact.friction << "\n"
@@ -365,6 +374,10 @@ namespace cocoa::dem
       .add("packing_fraction", body.packing_fraction)
       .add("outer_radius_m", body.outer_radius)
       .add("normal_stiffness_n_m", contact.normal_stiffness)
+      .add("target_p_speed_m_s", c.target_p_speed)
+      .add("p_speed_prefactor", c.p_speed_prefactor)
+      .add("mean_grain_diameter_m", c.mean_diameter)
+      .add("projectile_max_overlap_m", c.projectile_overlap(rho))
       .add("impact_phase_step_s", dt_i)
       .add("later_phase_step_s", dt_l)
       .add("projectile_mass_kg", m_p)

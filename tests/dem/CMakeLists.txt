@@ -40,10 +40,22 @@ cocoa_script_test(NAME dem.lammps_cross_check NP 2 LABELS long
 # radius and quietness, bound when left alone, momentum through the impact,
 # receiver files read by the wave stage's reader, threads and restart.
 cocoa_unit_test(NAME dem_gravity SOURCES test_gravity.cc LIBS cocoa_dem)
+# Issue 17: the relation k_n <-> P speed (mean diameter, inverse functions).
+cocoa_unit_test(NAME dem_aggregate_stiffness SOURCES test_aggregate_stiffness.cc LIBS cocoa_dem)
 cocoa_script_test(NAME dem.aggregate NP 2
   COMMAND ${COCOA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_aggregate.py
           $<TARGET_FILE:read_receiver_files>)
 set(_agg ${CMAKE_CURRENT_SOURCE_DIR}/prm/tiny_aggregate.prm)
+# Issue 17: k_n from a target P speed reproduces that speed (probe of a
+# small aggregate, two targets, within 10 %); the steps follow from k_n.
+# Label long: it does NOT pass yet (measured 65.8 m/s for 100 and 44.3 m/s
+# for 50, doc/cross_validation.md) and takes 2-7 min on the shared machine.
+cocoa_script_test(NAME dem.aggregate_stiffness NP 2 LABELS long
+  COMMAND ${COCOA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_aggregate_stiffness.py)
+cocoa_error_test(NAME dem.input.aggregate_target_speed
+  REGEX "Entry 'DEM/Aggregate/Target P speed' = '100'.*conflicts with 'DEM/Aggregate/Maximum overlap' = 0.01"
+  COMMAND ${CMAKE_BINARY_DIR}/bin/cocoa-dem --validate ${CMAKE_CURRENT_SOURCE_DIR}/prm/tiny_aggregate.prm
+          --set "DEM/Aggregate/Target P speed=100")
 cocoa_error_test(NAME dem.input.aggregate_step
   REGEX "Entry 'DEM/Aggregate/Time/Impact phase time step' = '1'.*impact-phase step 1 s exceeds its stability limit"
   COMMAND ${CMAKE_BINARY_DIR}/bin/cocoa-dem --validate ${_agg} --set "DEM/Aggregate/Time/Impact phase time step=1")

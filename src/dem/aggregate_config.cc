@@ -54,11 +54,12 @@ namespace cocoa::dem
             "the time steps follow from it. 0: k_n from the 'Maximum overlap' "
             "or as given. Needs 'Maximum overlap' = 0.");
     declare(prm, A + "P speed prefactor", "1.646", P(0), "-",
-            "C of the measured relation v_p = C sqrt(k_n / (rho_g d)) of a "
-            "packed aggregate (a number set by the packing's geometry; "
-            "doc/cross_validation.md, 'Stiffness from the material', has the "
-            "weak-probe measurement of the default, for radii 1-2.5 m with "
-            "n(r) ~ r^-3.5).");
+            "C of the relation v_p = C sqrt(k_n / (rho_g d)) of a packed "
+            "aggregate. The default is the weak-probe measurement on one "
+            "packing of radii 1-2.5 m with n(r) ~ r^-3.5; another packing of "
+            "the same grains gave 1.08-1.99 depending on its preparation and "
+            "the probe's amplitude (doc/cross_validation.md, 'Stiffness from "
+            "the material'): measure the speed of a run on the run itself.");
     declare(prm, A + "Gravity/Opening angle", "0.5", P(0, 1), "-",
             "theta of the Barnes-Hut tree: a node of side s whose centre of "
             "mass is delta off its centre acts as a multipole (monopole + "

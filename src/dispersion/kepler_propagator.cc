@@ -1,6 +1,7 @@
 #include "dispersion/kepler_propagator.h"
 
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 namespace cocoa::dispersion
@@ -90,10 +91,20 @@ namespace cocoa::dispersion
       }
 
     const double target = smu * t;
+    // F(chi) = sqrt(mu) t(chi) - sqrt(mu) t grows monotonically (dF/dchi =
+    // r > 0), so its root is kept in a bracket [lo, hi]; a Laguerre step
+    // that leaves the bracket (or lands where the Stumpff functions
+    // overflow) is replaced by a bisection, or a doubling while the bracket
+    // is open. The plain iteration failed for mildly hyperbolic orbits over
+    // times of minutes (lofted dust slowed to 0.25 x its speed: the first
+    // step overshot to psi = -3.5e4 and crept back by 9.5 per step).
+    double lo = t >= 0 ? 0.0 : -HUGE_VAL, hi = t >= 0 ? HUGE_VAL : 0.0;
+    if (!(chi > lo && chi < hi))
+      chi = smu * t / r0;
     double       c2 = 0, c3 = 0, r = r0;
     bool         converged = false;
     double       last_step = HUGE_VAL;
-    for (int it = 0; it < 100; ++it)
+    for (int it = 0; it < 300; ++it)
       {
         const double psi = alpha * chi * chi;
         stumpff(psi, c2, c3);
@@ -105,26 +116,58 @@ namespace cocoa::dispersion
         const double F    = r0 * u1 + sigma * u2 + u3 - target;
         r                 = r0 * u0 + sigma * u1 + u2; // dF/dchi
         const double dr   = sigma * u0 + (1 - alpha * r0) * u1; // d2F/dchi2
+        if (!std::isfinite(F) || !std::isfinite(r) || !std::isfinite(dr))
+          {
+            // Beyond the range of doubles: the root lies nearer to zero.
+            (chi > 0 ? hi : lo) = chi;
+            chi                 = 0.5 * (lo + hi); // lo = 0 or hi = 0 is finite
+            continue;
+          }
+        (F < 0 ? lo : hi) = chi;
+        if (F == 0)
+          {
+            converged = true;
+            break;
+          }
         // Laguerre step with n = 5 (Conway's choice).
         const double n    = 5;
         const double disc = std::fabs((n - 1) * (n - 1) * r * r -
                                       n * (n - 1) * F * dr);
         const double den  = r + std::copysign(std::sqrt(disc), r);
         const double step = n * F / den;
-        chi -= step;
+        double       next = chi - step;
+        if (!(next > lo && next < hi))
+          {
+            if (std::isfinite(lo) && std::isfinite(hi))
+              next = 0.5 * (lo + hi);
+            else if (std::isfinite(hi)) // open below: t < 0
+              next = 2 * std::fmin(hi, -1.0) - 1;
+            else // open above
+              next = 2 * std::fmax(lo, 1.0) + 1;
+          }
+        const double moved = std::fabs(next - chi);
+        chi                = next;
         // Converged at round-off: the step is at the last bit, or it stopped
-        // shrinking after the quadratic phase.
-        if (std::fabs(step) <= 4e-16 * std::fmax(std::fabs(chi), 1e-300) ||
-            (it > 6 && std::fabs(step) >= last_step &&
-             std::fabs(step) < 1e-10 * std::fabs(chi)))
+        // shrinking after the quadratic phase, or the bracket has closed.
+        if (moved <= 4e-16 * std::fmax(std::fabs(chi), 1e-300) ||
+            (it > 6 && moved >= last_step && moved < 1e-10 * std::fabs(chi)) ||
+            hi - lo <= 4e-16 * std::fabs(chi))
           {
             converged = true;
             break;
           }
-        last_step = std::fabs(step);
+        last_step = moved;
       }
     if (!converged)
-      throw std::runtime_error("kepler_propagate: no convergence");
+      {
+        std::ostringstream m;
+        m.precision(17);
+        m << "kepler_propagate: no convergence (mu " << mu << " m^3/s^2, r0 = ("
+          << s0.r[0] << ", " << s0.r[1] << ", " << s0.r[2] << ") m, v0 = (" << s0.v[0]
+          << ", " << s0.v[1] << ", " << s0.v[2] << ") m/s, dt " << dt << " s, 1/a "
+          << alpha << " 1/m, chi " << chi << ")";
+        throw std::runtime_error(m.str());
+      }
 
     const double psi = alpha * chi * chi;
     stumpff(psi, c2, c3);

@@ -114,6 +114,68 @@ TEST(Kepler, MatchesDirectIntegrationForEveryConic)
     }
 }
 
+TEST(Kepler, MildlyHyperbolicOrbitsOverMinutesConverge)
+{
+  // The state that stopped the inversion grid's k = 0.25 run ("no
+  // convergence": Vallado's hyperbolic guess has the wrong sign there and
+  // the first Laguerre step overshot to psi = -3.5e4), then a sweep of
+  // launches from the surface at 1.001-30 v_esc over 0.1 s - 1 day, both
+  // directions in time: each converges, matches direct integration (the
+  // failed state) and conserves the energy to round-off.
+  const double mu_d = 0.29967606999999996;
+  const State  bad{{8.8758836971943875, 75.809640404470443, 3.3282293098224791},
+                  {0.015653542309922015, 0.12986653729924341, 0.0040292517484853095}};
+  const double T = 167.72657943846926;
+  State        k;
+  ASSERT_NO_THROW(k = kepler_propagate(mu_d, bad, T));
+  {
+    RadauSettings set;
+    set.tolerance = 1e-10;
+    set.min_step  = 1e-9;
+    GaussRadau<TwoBody, int> g(set);
+    RadauStep<int>           rec;
+    TwoBody                  f{mu_d};
+    double                   t = 0, dt = 1.0;
+    Vec3                     x = bad.r, v = bad.v;
+    while (t < T)
+      {
+        double     h    = std::fmin(dt, T - t);
+        const bool last = h == T - t;
+        if (g.step(f, t, x, v, h, rec))
+          {
+            if (last)
+              t = T;
+          }
+        dt = h;
+      }
+    EXPECT_LT(rel(k.r, x), 1e-9);
+    EXPECT_LT(rel(k.v, v), 1e-9);
+  }
+  RandomStream rng(3, 0);
+  double       worst_e = 0;
+  int          n       = 0;
+  for (double f : {1.001, 1.01, 1.1, 1.5, 2.0, 4.0, 10.0, 30.0})
+    for (double dt : {0.1, 10.0, 167.7, 1e3, 1e4, 86400.0})
+      for (int j = 0; j < 20; ++j)
+        {
+          const Vec3 nrm = unit(Vec3{rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5});
+          Vec3       d   = unit(Vec3{rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5});
+          if (dot(d, nrm) < 0)
+            d = -d;
+          const State s0{R * nrm, (f * std::sqrt(2 * mu / R)) * d};
+          for (double sgn : {1.0, -1.0})
+            {
+              State s;
+              ASSERT_NO_THROW(s = kepler_propagate(mu, s0, sgn * dt)) << f << " " << dt;
+              const double scale = 0.5 * dot(s0.v, s0.v) + mu / R;
+              worst_e = std::fmax(worst_e, std::fabs(orbital_energy(mu, s) - orbital_energy(mu, s0)) / scale);
+              ++n;
+            }
+        }
+  EXPECT_EQ(n, 8 * 6 * 20 * 2);
+  EXPECT_LT(worst_e, 5e-13);
+}
+
 TEST(Kepler, ConservesEnergyAndAngularMomentumToRoundOff)
 {
   RandomStream rng(7, 0);

@@ -1,7 +1,7 @@
 """Figures from cocoa's result files (Debian's python3-numpy, -matplotlib,
 -h5py; run with /usr/bin/python3). Each function reads a stage's output
 folder and writes one PNG; captions name the parameters that made it."""
-import csv, json, os
+import os
 
 import matplotlib
 matplotlib.use("Agg")
@@ -9,18 +9,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 
-def read_csv(path):
-    """CSV with a header line -> dict of numpy arrays."""
-    with open(path) as f:
-        rows = list(csv.reader(f))
-    head, body = rows[0], rows[1:]
-    cols = {h: np.array([float(r[i]) for r in body]) for i, h in enumerate(head)}
-    return cols
-
-
-def read_json(path):
-    with open(path) as f:
-        return json.load(f)
+from cocoapy import read_csv, read_json  # noqa: E402,F401  (the readers of every tools/ script)
 
 
 def wave_caption(wave_dir):

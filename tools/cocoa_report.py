@@ -19,50 +19,24 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import cocoa_plots as cp  # noqa: E402
 import observations as obs  # noqa: E402
-from dust_io import read_csv  # noqa: E402
+import cocoapy  # noqa: E402
+from cocoapy import read_csv  # noqa: E402
 
 # The observations the report holds the light curves against (doc/observations.md).
 OBSERVATIONS = os.path.join(HERE, "..", "data", "observations", "dart_2022.csv")
 
 
-def read_prm(path):
-    """A deal.II parameter file as {"Section/Sub/Name": "value"}."""
-    out, stack = {}, []
-    with open(path) as f:
-        for raw in f:
-            line = raw.split("#", 1)[0].strip()
-            if not line:
-                continue
-            if line.startswith("subsection "):
-                stack.append(line[len("subsection "):].strip())
-            elif line == "end":
-                stack.pop()
-            elif line.startswith("set "):
-                k, _, v = line[4:].partition("=")
-                out["/".join(stack + [k.strip()])] = v.strip()
-    return out
-
-
-class Run:
-    """The results of one pipeline run under root."""
+class Run(cocoapy.Run):
+    """The results of one pipeline run under root, with its system, its
+    summary and the observations its light curves are held against."""
 
     def __init__(self, root):
-        self.root = root
-        self.prm = {}
-        for stage in ["wave", "floor", "dem", "ejecta", "dispersion", "photometry"]:
-            p = os.path.join(root, stage, stage + ".parameters.prm")
-            self.prm[stage] = read_prm(p) if os.path.exists(p) else {}
-        self.system = json.load(open(os.path.join(root, "system.json")))
-        self.summary = json.load(open(os.path.join(root, "report", "summary.json")))
+        super().__init__(root)
+        self.system = cocoapy.read_json(os.path.join(root, "system.json"))
+        self.summary = cocoapy.read_json(os.path.join(root, "report", "summary.json"))
         self.observations = None
         if os.path.exists(self.path("photometry", "lightcurve_apertures.csv")):
             self.observations = obs.read_observations(OBSERVATIONS)
-
-    def path(self, *parts):
-        return os.path.join(self.root, *parts)
-
-    def p(self, stage, key):
-        return self.prm[stage].get(key, "?")
 
 
 def floor_caption(run):
@@ -302,6 +276,12 @@ def observed_vs_predicted(photometry_dir, observations, out_png, title=None):
     that an observation uses, with the observations drawn over them: left the
     brightening of the system, right the dust's own magnitude (fading rates)."""
     curves = obs.read_curves(os.path.join(photometry_dir, "lightcurve_apertures.csv"))
+    observed_over_curves(curves, observations, out_png, title)
+
+
+def observed_over_curves(curves, observations, out_png, title=None):
+    """observed_vs_predicted for curves {aperture: {column: array}} (as
+    observations.read_curves gives them, or the inversion's fitted curves)."""
     aps = sorted({o["aperture_arcsec"] for o in observations if obs.find_curve(curves, o["aperture_arcsec"]) is not None})
     fig, ax = plt.subplots(len(aps), 2, figsize=(12, 3.3 * len(aps)), squeeze=False)
     axes = {}

@@ -43,20 +43,8 @@ import sys
 import h5py
 import numpy as np
 
-
-def read_prm(path):
-    """Flat dict 'Section/Sub/Name' -> value of a deal.II parameter file."""
-    out, stack = {}, []
-    for line in open(path):
-        line = line.split("#")[0].strip()
-        if line.startswith("subsection "):
-            stack.append(" ".join(line[11:].split()))
-        elif line == "end":
-            stack.pop()
-        elif line.startswith("set "):
-            k, v = line[4:].split("=", 1)
-            out["/".join(stack + [" ".join(k.split())])] = v.strip()
-    return out
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from cocoapy import read_prm  # noqa: E402
 
 
 def packing_of(run_dir, p):

@@ -1,0 +1,70 @@
+#!/usr/bin/python3
+"""tools/cocoapy, the readers every tools/ script uses: the .prm reader
+against entries of prm/dimorphos_dart.prm, the CSV reader's numbers, text
+and errors, the FITS reader (astropy) on an image with a known pixel
+pattern, and errors that name the file and the line."""
+import os
+import sys
+import tempfile
+
+import numpy as np
+
+SRC = os.environ["COCOA_SOURCE"]
+sys.path.insert(0, os.path.join(SRC, "tools"))
+import cocoapy  # noqa: E402
+from cocoapy import CocoaReadError  # noqa: E402
+
+failures = []
+
+
+def check(cond, what):
+    print(("ok   " if cond else "FAIL ") + what)
+    if not cond:
+        failures.append(what)
+
+
+def raises(fn, *words):
+    try:
+        fn()
+    except CocoaReadError as e:
+        return all(w in str(e) for w in words)
+    return False
+
+
+p = cocoapy.read_prm(os.path.join(SRC, "prm", "dimorphos_dart.prm"))
+check(p["System/Dimorphos/Radius"] == "76.4" and p["Coupling/Ejecta/Size law"] == "Moreno 2023"
+      and p["Output directory"] == "results/dimorphos_dart",
+      "read_prm: nested entries of prm/dimorphos_dart.prm")
+tmp = tempfile.mkdtemp()
+bad = os.path.join(tmp, "bad.prm")
+open(bad, "w").write("subsection A\n  set x = 1\nend\nend\n")
+check(raises(lambda: cocoapy.read_prm(bad), "bad.prm", "line 4", "without a subsection"),
+      "read_prm: a stray 'end' names the file and line 4")
+open(bad, "w").write("subsection A\n  set x = 1\n")
+check(raises(lambda: cocoapy.read_prm(bad), "subsection 'A' of line 1"), "read_prm: an unclosed subsection")
+
+c = os.path.join(tmp, "t.csv")
+open(c, "w").write("time_s,name,x\n0,a,1.5\n1,b,\n")
+t = cocoapy.read_csv(c)
+check(t["time_s"].dtype == float and list(t["name"]) == ["a", "b"] and t["x"][0] == 1.5 and np.isnan(t["x"][1]),
+      "read_csv: numbers as float (empty as NaN), text as str")
+check(raises(lambda: cocoapy.read_csv(c, numeric=["name"]), "t.csv", "line 2", "'name' = 'a'"),
+      "read_csv: a text entry in a numeric column names the line")
+open(c, "w").write("a,b\n1,2\n3\n")
+check(raises(lambda: cocoapy.read_csv(c), "t.csv, line 3", "1 fields"), "read_csv: a short line names the line")
+check(raises(lambda: cocoapy.read_csv(os.path.join(tmp, "none.csv")), "none.csv", "cannot open"),
+      "read_csv: a missing file")
+
+from astropy.io import fits  # noqa: E402
+img = np.arange(12, dtype=">f4").reshape(3, 4)  # row 0 = the bottom row in FITS
+f = os.path.join(tmp, "i.fits")
+h = fits.PrimaryHDU(img)
+h.header["BUNIT"] = "mag"
+h.writeto(f)
+data, head = cocoapy.read_fits(f)
+check(data.shape == (3, 4) and data[0, 1] == 1 and data[2, 3] == 11 and head["BUNIT"] == "mag"
+      and head["NAXIS1"] == 4, "read_fits: pixels, orientation and header of an astropy-written image")
+open(f, "w").write("not a fits file")
+check(raises(lambda: cocoapy.read_fits(f), "i.fits"), "read_fits: a file that is not FITS")
+if failures:
+    sys.exit(f"{len(failures)} failure(s)")

@@ -37,13 +37,7 @@ pop = np.zeros(n)
 pop[::10] = 1  # every tenth a crater grain
 sigma = 3 * m / (4 * rho * s)
 g = ci.Grid.__new__(ci.Grid)
-g.k = np.array([0.5, 2.0])
-g.logk = np.log(g.k)
-g.flux = np.stack([sigma, 4 * sigma])[:, None, None, :]  # [k, aperture, epoch, particle]
-g.mass, g.radius, g.population = m, s, pop
-g.run_law, g.old = old, old.mass_per_log(s)
-g.pop = [pop == 0, pop == 1]
-g.sampled = [m[pop == 0].sum(), m[pop == 1].sum()]
+g.set_arrays([0.5, 2.0], np.stack([sigma, 4 * sigma])[:, None, None, :], m, s, pop, old)  # flux [k, aperture, epoch, particle]
 
 # cross-section per mass of each law, by quadrature in log s
 def sigma_per_mass(law):

@@ -20,6 +20,7 @@
 #include <filesystem>
 #include <iostream>
 #include <sstream>
+#include <vector>
 
 namespace cocoa::dem
 {
@@ -164,12 +165,17 @@ namespace cocoa::dem
         surface = bed_surface(grains);
       }
     std::size_t n_glued = 0;
-    double      bed_mass = 0;
     for (std::size_t i = 0; i < grains.size(); ++i)
-      {
-        n_glued += grains.state[i] == GrainState::glued;
-        bed_mass += grains.mass[i];
-      }
+      n_glued += grains.state[i] == GrainState::glued;
+    // Summed in ascending order of the masses, not in storage order: a box
+    // resumed from a checkpoint stores its grains in the order of its last
+    // neighbour-list sort, and the bed mass (hence every lofted mass after
+    // it) must not depend on that in the last bits.
+    std::vector<double> masses(grains.mass);
+    std::sort(masses.begin(), masses.end());
+    double bed_mass = 0;
+    for (double m : masses)
+      bed_mass += m;
     if (verbose)
       log << "dem: " << grains.size() << " grains (" << n_glued
           << " glued to the floor), bed surface at " << surface << " m, bed mass "

@@ -57,6 +57,7 @@ add_library(cocoa_common STATIC
   sha256.cc
   surface_receivers.cc
   system.cc
+  xdmf.cc
   ${CMAKE_CURRENT_BINARY_DIR}/version.cc)
 cocoa_setup_target(cocoa_common)
 target_link_libraries(cocoa_common nlohmann_json::nlohmann_json)

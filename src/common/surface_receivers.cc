@@ -4,6 +4,7 @@
 #include "common/hdf5_file.h"
 #include "common/output_directory.h"
 #include "common/receiver_metrics.h"
+#include "common/xdmf.h"
 
 #include <cmath>
 
@@ -83,6 +84,27 @@ namespace cocoa
     h5.write("radial/acceleration", h.radial_acceleration, {nt, nr}, "m/s^2");
     h5.close();
     file.commit();
+    write_xdmf_point_series(xdmf_path_for(path), surface_history_xdmf(path, h));
+  }
+
+  XdmfPointSeries
+  surface_history_xdmf(const std::string &path, const SurfaceHistory &h)
+  {
+    XdmfPointSeries x;
+    x.h5_file  = file_name_of(path);
+    x.name     = "receivers";
+    x.times    = h.time;
+    x.n_points = h.n_receivers();
+    x.geometry = {"position", "receivers/position", 3, false};
+    for (const char *q : {"displacement", "velocity", "acceleration"})
+      {
+        x.fields.push_back({q, q, 3, true});
+        x.fields.push_back({std::string("radial_") + q, std::string("radial/") + q, 1, true});
+      }
+    x.fields.push_back({"theta_deg", "receivers/theta_deg", 1, false});
+    x.fields.push_back({"azimuth_deg", "receivers/azimuth_deg", 1, false});
+    x.fields.push_back({"depth", "receivers/depth", 1, false});
+    return x;
   }
 
   void

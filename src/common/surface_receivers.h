@@ -5,6 +5,7 @@
 #pragma once
 
 #include "common/csv.h"
+#include "common/xdmf.h"
 
 #include <string>
 #include <vector>
@@ -60,12 +61,18 @@ namespace cocoa
   summarize(const SurfaceHistory &h, const ReceiverThresholds &thresholds);
 
   /// surface_history.h5, atomically; @p stage ("wave", "dem") and a
-  /// @p description become root attributes.
+  /// @p description become root attributes. Beside it surface_history.xmf
+  /// (surface_history_xdmf) for ParaView.
   void
   write_surface_history(const std::string &   path,
                         const SurfaceHistory &h,
                         const std::string &   stage,
                         const std::string &   description);
+
+  /// The XDMF description of the surface_history.h5 at @p path: the
+  /// receivers as points, u, v, a and their radial parts per time step.
+  XdmfPointSeries
+  surface_history_xdmf(const std::string &path, const SurfaceHistory &h);
 
   /// surface_summary.csv: the contract columns
   /// theta_deg,depth_m,peak_vr_m_s,peak_ar_m_s2,peak_ur_m,rise_time_s, then

@@ -16,6 +16,7 @@ add_library(cocoa_dispersion STATIC
   size_law.cc
   speed_distribution.cc
   spherical_cap.cc
+  states_xdmf.cc
   surface_return.cc
   weighted_statistics.cc)
 target_link_libraries(cocoa_dispersion cocoa_common)

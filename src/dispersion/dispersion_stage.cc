@@ -10,6 +10,7 @@
 #include "dispersion/early_phase.h"
 #include "dispersion/late_phase.h"
 #include "dispersion/parametric_ejecta.h"
+#include "dispersion/states_xdmf.h"
 #include "dispersion/weighted_statistics.h"
 
 #include <algorithm>
@@ -355,6 +356,13 @@ namespace cocoa::dispersion
         h5.close();
       }
       file.commit();
+      // ParaView: the particles of each phase as a point time series.
+      if (!early.snapshot_times.empty())
+        write_xdmf_point_series(ctx.output.file("states_early.xmf"),
+                                early_states_xdmf("states.h5", pop.size(), early.snapshot_times));
+      if (st.late.enabled && !late.times.empty())
+        write_xdmf_point_series(ctx.output.file("states_late.xmf"),
+                                late_states_xdmf("states.h5", pop.size(), late.times));
 
       JsonObject j;
       j.add("n_particles", double(pop.size()))
@@ -380,7 +388,7 @@ namespace cocoa::dispersion
         }
       write_file_atomically(ctx.output.file("dispersion_summary.json"), j.str());
       log << "wrote " << ctx.output.directory()
-          << "/{states.h5, heights.csv, height_histogram.csv, ejecta_population.h5, "
+          << "/{states.h5 (+ states_early.xmf, states_late.xmf), heights.csv, height_histogram.csv, ejecta_population.h5, "
              "dispersion_summary.json}\n";
     }
   } // namespace

@@ -4,6 +4,19 @@ cocoa_unit_test(NAME io SOURCES test_io.cc LIBS cocoa_common)
 cocoa_unit_test(NAME provenance SOURCES test_provenance.cc LIBS cocoa_common)
 cocoa_unit_test(NAME integrity SOURCES test_integrity.cc LIBS cocoa_common)
 cocoa_unit_test(NAME progress SOURCES test_progress.cc LIBS cocoa_common)
+cocoa_unit_test(NAME xdmf SOURCES test_xdmf.cc LIBS cocoa_common)
+
+# tools/cocoapy, the readers of every tools/ script.
+cocoa_script_test(NAME tools.cocoapy COMMAND ${COCOA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_cocoapy.py)
+
+# ParaView opens the XDMF files beside the tiny pipeline's HDF5 time series
+# (the wave's surface history, the dust states) and those of a tiny DEM
+# aggregate's receivers, and shows the HDF5 data (python3-paraview).
+cocoa_script_test(NAME xdmf.paraview
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_xdmf_aggregate.sh ${CMAKE_BINARY_DIR}/bin
+          ${CMAKE_SOURCE_DIR}/tests/dem/prm/tiny_aggregate.prm
+          ${CMAKE_BINARY_DIR}/tests/coupling/output/tiny_pipeline)
+set_tests_properties(xdmf.paraview PROPERTIES FIXTURES_REQUIRED tiny_pipeline)
 
 # Bad input stops the run before any work, with a message that names the
 # entry, the value and the file.

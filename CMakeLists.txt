@@ -98,7 +98,7 @@ install(PROGRAMS tools/cocoa-compare DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY ${COCOA_DATA_FOLDERS} DESTINATION ${CMAKE_INSTALL_DATADIR}/cocoa
         USE_SOURCE_PERMISSIONS
         PATTERN "__pycache__" EXCLUDE PATTERN "*.pyc" EXCLUDE)
-install(FILES LICENSE README.md CITATION.cff DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/cocoa)
+install(FILES LICENSE README.md CITATION.cff doc/results.ipynb DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/cocoa)
 
 enable_testing()
 add_subdirectory(tests)

@@ -18,6 +18,14 @@ cocoa_script_test(NAME xdmf.paraview
           ${CMAKE_BINARY_DIR}/tests/coupling/output/tiny_pipeline)
 set_tests_properties(xdmf.paraview PROPERTIES FIXTURES_REQUIRED tiny_pipeline)
 
+# doc/results.ipynb, executed on the tiny pipeline's results (jupyter
+# nbconvert; label long): it loads them through tools/cocoapy, draws the main
+# figures and checks its recomputed numbers against report/summary.json.
+cocoa_script_test(NAME doc.notebook LABELS long
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_notebook.sh ${CMAKE_SOURCE_DIR}
+          ${CMAKE_BINARY_DIR}/tests/coupling/output/tiny_pipeline)
+set_tests_properties(doc.notebook PROPERTIES FIXTURES_REQUIRED tiny_pipeline)
+
 # Bad input stops the run before any work, with a message that names the
 # entry, the value and the file.
 set(_prm ${CMAKE_CURRENT_SOURCE_DIR}/prm)

@@ -18,7 +18,7 @@ mv "$work/first" "$work/prefix"
 prefix=$work/prefix
 for f in bin/cocoa bin/cocoa-wave bin/cocoa-dem bin/cocoa-dispersion bin/cocoa-photometry \
          bin/cocoa-compare share/cocoa/meshes/ball.geo share/cocoa/tools/make_figures.py \
-         share/cocoa/prm/dimorphos.prm share/doc/cocoa/LICENSE; do
+         share/cocoa/prm/dimorphos.prm share/doc/cocoa/LICENSE share/doc/cocoa/results.ipynb; do
   [[ -e $prefix/$f ]] || fail "$f was not installed"
 done
 echo "ok: installed $(find "$prefix" -type f | wc -l) files, prefix moved after the install"

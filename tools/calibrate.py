@@ -25,11 +25,12 @@ calibration:
  5. reports the agreement (RMS of the log10-ratios over theta bins, from
     cocoa-compare) before and after each step, in OUT_DIR/calibration.json.
 """
-import argparse, json, math, os, subprocess, sys
+import argparse, math, os, subprocess, sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import numpy as np
+from cocoapy import write_json  # noqa: E402
 
 
 def rayleigh_ratio(vp, vs):
@@ -245,9 +246,7 @@ def main():
                                      ("DEM", "FEM nominal"))
     vp, vs = speeds["p_speed_m_s"], speeds["s_speed_m_s"]
     if a.fit_only:
-        with open(os.path.join(a.out, "calibration.json.tmp"), "w") as fo:
-            json.dump(result, fo, indent=2)
-        os.replace(os.path.join(a.out, "calibration.json.tmp"), os.path.join(a.out, "calibration.json"))
+        write_json(os.path.join(a.out, "calibration.json"), result, like=os.path.join(a.dem, "surface_history.h5"))
         r = result["before"]
         print(f"calibrate: before (fit only) RMS log10 ratio: v_r {r['rms_log10_ratio_peak_vr_m_s']:.3f}, "
               f"arrival {r['rms_log10_ratio_arrival_time_s']:.3f}; no calibrated wave runs (--fit-only)")
@@ -271,9 +270,7 @@ def main():
                                          f"Wave/Attenuation/Reference frequency={f:.6g}"])
             result["after_speeds_q"] = cc["compare"](a.dem, afq, os.path.join(a.out, "compare_speeds_q"),
                                                      ("DEM", "FEM calibrated speeds and Q"))
-    with open(os.path.join(a.out, "calibration.json.tmp"), "w") as fo:
-        json.dump(result, fo, indent=2)
-    os.replace(os.path.join(a.out, "calibration.json.tmp"), os.path.join(a.out, "calibration.json"))
+    write_json(os.path.join(a.out, "calibration.json"), result, like=os.path.join(a.dem, "surface_history.h5"))
     for step in ("before", "after_speeds", "after_speeds_q"):
         if step in result:
             r = result[step]

@@ -24,7 +24,6 @@ Observables, residuals and their definitions: tools/observations.py.
 Likelihood: Gaussian, variance = observed uncertainty^2 + model error^2
 (the model errors are priors of this analysis, stated in its output)."""
 import argparse
-import json
 import math
 import os
 import sys
@@ -34,6 +33,7 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import observations as obs  # noqa: E402
+from cocoapy import read_json, write_json  # noqa: E402
 
 
 class SizeLaw:
@@ -290,7 +290,8 @@ def main():
     M95 = 10 ** q(chain[:, 0], 95)
     # The regolith layer over the run's shaken area that lofts M95 (at the
     # run's lofted fraction and cohesion): the run's thickness x M95 / its lofted mass.
-    s = json.load(open(os.path.join(a.grid, "ejecta_summary.json")))
+    grid_summary = os.path.join(a.grid, "ejecta_summary.json")
+    s = read_json(grid_summary)
     h95 = float(s["layer_thickness_m"]) * M95 / float(s["lofted_mass_kg"])
     out = {"prior": a.prior, "law": a.law, "walkers": a.walkers, "steps": a.steps, "burn": a.burn, "seed": a.seed,
            "model_errors": post.err, "acceptance": float(np.mean(sampler.acceptance_fraction)),
@@ -330,8 +331,7 @@ def main():
     print("best fit:\n" + obs.format_table(out["best_fit_residuals"]))
     if a.out:
         os.makedirs(a.out, exist_ok=True)
-        with open(os.path.join(a.out, "posterior.json"), "w") as f:
-            json.dump(out, f, indent=1, default=float)
+        write_json(os.path.join(a.out, "posterior.json"), out, like=grid_summary)
         np.save(os.path.join(a.out, "chain.npy"), chain)
         plot(chain, post.names, os.path.join(a.out, "posterior.png"))
         import cocoa_report

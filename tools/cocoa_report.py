@@ -5,7 +5,6 @@ h5py). Every caption names the parameters that made the figure, read from
 the stages' <stage>.parameters.prm files."""
 import glob
 import html
-import json
 import os
 import subprocess
 import sys
@@ -453,8 +452,8 @@ def write_html(run, figs, out_dir):
         out.append("</table>")
     if run.observations is not None:
         res = obs.residuals(run.observations, obs.read_curves(run.path("photometry", "lightcurve_apertures.csv")))
-        with open(os.path.join(out_dir, "residuals.json"), "w") as f:
-            json.dump(res, f, indent=1, default=float)
+        cocoapy.write_json(os.path.join(out_dir, "residuals.json"), {"residuals": res},
+                           like=os.path.join(run.root, "report", "summary.json"))
         out.append("<h2>Against the observations</h2><table><tr><th>id</th><th>quantity</th><th>aperture</th><th>observed</th>"
                    "<th>predicted</th><th>predicted - observed</th><th>in sigma</th><th>source</th></tr>")
         for r in res:

@@ -7,13 +7,13 @@ PHOTOMETRY_DIR holds lightcurve_apertures.csv (cocoa-photometry, or the
 photometry/ folder of a pipeline run). Prints the residual table (Markdown);
 exit code 2 for a bad observation file (the message names the file and row)."""
 import argparse
-import json
 import os
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import observations as obs  # noqa: E402
+from cocoapy import write_json  # noqa: E402
 
 
 def main():
@@ -22,7 +22,7 @@ def main():
     ap.add_argument("--observations", default=os.path.join(HERE, "..", "data", "observations", "dart_2022.csv"))
     ap.add_argument("--plot", help="draw the observations over the predicted curves into this PNG")
     ap.add_argument("--title", help="title of the figure")
-    ap.add_argument("--json", help="write the residuals to this file")
+    ap.add_argument("--json", help="write the residuals to this file ({\"residuals\": [...], \"provenance\": ...})")
     a = ap.parse_args()
     try:
         o = obs.read_observations(a.observations)
@@ -33,8 +33,8 @@ def main():
     res = obs.residuals(o, curves)
     print(obs.format_table(res))
     if a.json:
-        with open(a.json, "w") as f:
-            json.dump(res, f, indent=1)
+        manifest = os.path.join(a.photometry_dir, "photometry.run.json")
+        write_json(a.json, {"residuals": res}, like=manifest if os.path.exists(manifest) else None)
     if a.plot:
         import cocoa_report
         cocoa_report.observed_vs_predicted(a.photometry_dir, o, a.plot, a.title)

@@ -19,10 +19,13 @@ arrival-time RMS over the same bins is reported beside it as a metric not
 used to choose. Writes OUT/rheologies.csv (per bin and run), OUT/rheologies.json
 (the agreement numbers and energy budgets) and OUT/rheologies.png.
 """
-import argparse, json, math, os, sys
+import argparse, math, os, sys
 
 import h5py
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from cocoapy import read_json, write_json  # noqa: E402
 
 
 def peaks(run_dir, t_end, max_depth):
@@ -106,7 +109,7 @@ def main():
         summ = {}
         sj = os.path.join(d, "wave_summary.json")
         if os.path.exists(sj):
-            s = json.load(open(sj))
+            s = read_json(sj)
             summ = {k: s.get(k) for k in ("rheology", "source_model", "energy_source_work_J",
                                           "energy_kinetic_J", "energy_stored_J",
                                           "energy_attenuation_dissipated_J",
@@ -128,7 +131,8 @@ def main():
         f.write(",".join(keys) + "\n")
         for i in range(len(theta)):
             f.write(",".join(f"{rows[k][i]:.6g}" for k in keys) + "\n")
-    json.dump(result, open(os.path.join(a.out, "rheologies.json"), "w"), indent=1)
+    write_json(os.path.join(a.out, "rheologies.json"), result,
+               like=os.path.join(a.aggregate, "surface_history.h5"))
     best = min(result["runs"], key=lambda n: result["runs"][n]["rms_log10_peak_vr"])
     print(f"window [0, {t_end:.3f}] s, aggregate background |v_r| per bin "
           f"{background.min():.3g} to {background.max():.3g} m/s")

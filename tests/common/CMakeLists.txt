@@ -9,6 +9,14 @@ cocoa_unit_test(NAME xdmf SOURCES test_xdmf.cc LIBS cocoa_common)
 # tools/cocoapy, the readers of every tools/ script.
 cocoa_script_test(NAME tools.cocoapy COMMAND ${COCOA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_cocoapy.py)
 
+# Every JSON and HDF5 file of the tiny pipeline run (the report's
+# residuals.json, written by tools/, included) carries its provenance and is
+# strict JSON.
+cocoa_script_test(NAME provenance.files
+  COMMAND ${COCOA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_provenance_files.py
+          ${CMAKE_BINARY_DIR}/tests/coupling/output/tiny_pipeline 20)
+set_tests_properties(provenance.files PROPERTIES FIXTURES_REQUIRED tiny_pipeline)
+
 # ParaView opens the XDMF files beside the tiny pipeline's HDF5 time series
 # (the wave's surface history, the dust states) and those of a tiny DEM
 # aggregate's receivers, and shows the HDF5 data (python3-paraview).

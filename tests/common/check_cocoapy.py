@@ -2,7 +2,8 @@
 """tools/cocoapy, the readers every tools/ script uses: the .prm reader
 against entries of prm/dimorphos_dart.prm, the CSV reader's numbers, text
 and errors, the FITS reader (astropy) on an image with a known pixel
-pattern, and errors that name the file and the line."""
+pattern, errors that name the file and the line, and write_json (strict
+JSON with the provenance of the cocoa file a result derives from)."""
 import os
 import sys
 import tempfile
@@ -66,5 +67,39 @@ check(data.shape == (3, 4) and data[0, 1] == 1 and data[2, 3] == 11 and head["BU
       and head["NAXIS1"] == 4, "read_fits: pixels, orientation and header of an astropy-written image")
 open(f, "w").write("not a fits file")
 check(raises(lambda: cocoapy.read_fits(f), "i.fits"), "read_fits: a file that is not FITS")
+import json  # noqa: E402
+
+import h5py  # noqa: E402
+
+src = os.path.join(tmp, "summary.json")
+json.dump({"x": 1, "provenance": {"cocoa_version": "9.9", "cocoa_revision": "abc", "parameters_hash": "f00",
+                                  "created_utc": "2000-01-01T00:00:00Z"}}, open(src, "w"))
+out = os.path.join(tmp, "out.json")
+cocoapy.write_json(out, {"b": np.float64(np.nan), "a": [np.int64(2), np.inf, 0.5], "t": np.array([1.0, 2.0]),
+                         "ok": np.bool_(True)}, like=src, tool="check")
+
+
+def strict(path):
+    return json.load(open(path), parse_constant=lambda c: (_ for _ in ()).throw(ValueError(c)))
+
+
+w = strict(out)
+check(list(w) == ["b", "a", "t", "ok", "provenance"] and w["b"] is None and w["a"] == [2, None, 0.5]
+      and w["t"] == [1.0, 2.0] and w["ok"] is True,
+      "write_json: strict JSON, members in order, NaN and infinities as null, numpy values as numbers")
+pv = w["provenance"]
+check(pv["cocoa_version"] == "9.9" and pv["cocoa_revision"] == "abc" and pv["parameters_hash"] == "f00"
+      and pv["created_utc"] != "2000-01-01T00:00:00Z" and pv["written_by"] == "check"
+      and pv["derived_from"] == os.path.abspath(src),
+      "write_json: provenance from the cocoa file it derives from, the time now")
+h5 = os.path.join(tmp, "r.h5")
+with h5py.File(h5, "w") as f:
+    f.attrs["cocoa_version"], f.attrs["cocoa_revision"], f.attrs["parameters_hash"] = "1.0", "def", "0ff"
+check(cocoapy.provenance(like=h5)["cocoa_revision"] == "def", "provenance: from an HDF5 file's root attributes")
+check(cocoapy.provenance()["cocoa_version"] == "unknown", "provenance: 'unknown' without a cocoa file")
+check(raises(lambda: cocoapy.write_json(out, {}, like=os.path.join(tmp, "none.json")), "none.json"),
+      "write_json: a missing cocoa file is an error naming it")
+check(not os.path.exists(out + ".tmp"), "write_json: no temporary left behind")
+
 if failures:
     sys.exit(f"{len(failures)} failure(s)")

@@ -8,6 +8,8 @@
 * read_fits  a FITS image (astropy.io.fits) -> (pixels, header dict)
 * read_h5    an HDF5 file -> {"group/dataset": numpy array}, its root attributes
 * read_json  a JSON result file (provenance and all) -> dict
+* write_json a dict as a JSON result (NaN as null, with "provenance": the
+             cocoa file it was computed from, the time, the script)
 * Run        the folders of one pipeline run and each stage's parameters
 
 Every reader raises CocoaReadError naming the file (and the line or the
@@ -19,5 +21,6 @@ from .prm import read_prm
 from .fits import read_fits
 from .hdf5 import read_h5
 from .results import Run, read_json
+from .jsonio import provenance, write_json
 
-__all__ = ["CocoaReadError", "read_csv", "read_prm", "read_fits", "read_h5", "read_json", "Run"]
+__all__ = ["CocoaReadError", "read_csv", "read_prm", "read_fits", "read_h5", "read_json", "write_json", "provenance", "Run"]

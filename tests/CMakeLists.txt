@@ -26,7 +26,9 @@ endfunction()
 
 # An application test: run EXE on PRM (with NP MPI ranks) and compare the
 # listed OUTPUTS with the files in tests/<dir>/<NAME>.expected/ by numdiff at
-# the stated TOLERANCE (numdiff options, e.g. "-r 1e-8 -a 1e-12").
+# the stated TOLERANCE (numdiff options, e.g. "-r 1e-8 -a 1e-12"). It also
+# has the label `reference`: tools/update-references rewrites the expected
+# files of these tests from a fresh run.
 function(cocoa_prm_test)
   cmake_parse_arguments(T "" "NAME;EXE;PRM;NP;TOLERANCE" "OUTPUTS;LABELS;SET" ${ARGN})
   if(NOT T_NP)
@@ -41,7 +43,7 @@ function(cocoa_prm_test)
     COMMAND ${COCOA_TEST_TOOLS}/run_prm_test.sh
             ${CMAKE_BINARY_DIR}/bin/${T_EXE} ${T_NP} ${T_PRM} ${_out}
             ${_dir}/${T_NAME}.expected "${T_TOLERANCE}" "${T_SET}" ${T_OUTPUTS})
-  set_tests_properties(${T_NAME} PROPERTIES LABELS "${T_LABELS}"
+  set_tests_properties(${T_NAME} PROPERTIES LABELS "${T_LABELS};reference"
                        PROCESSORS ${T_NP} ENVIRONMENT "${COCOA_TEST_ENV}")
 endfunction()
 

@@ -15,6 +15,20 @@ cocoa_script_test(NAME coupling.report
           ${CMAKE_CURRENT_BINARY_DIR}/output/tiny_pipeline/report)
 set_tests_properties(coupling.report PROPERTIES FIXTURES_REQUIRED tiny_pipeline)
 
+# Issue 15, item 5: that run's report/summary.json (lofted mass, escape
+# fraction, optical depths, peak brightening, ...) against its reference
+# (tests/coupling/prm/tiny_pipeline.expected/summary.json) to 1e-9
+# relative, the provenance left out. Bit for bit the same for a given build;
+# the DEM boxes in it are chaotic, so a physics change, another compiler or
+# another order of the sums moves it: tools/update-references (README, "Tests").
+cocoa_script_test(NAME coupling.reference_summary
+  COMMAND ${COCOA_PYTHON} ${COCOA_TEST_TOOLS}/compare_json.py
+          ${CMAKE_CURRENT_SOURCE_DIR}/prm/tiny_pipeline.expected/summary.json
+          ${CMAKE_CURRENT_BINARY_DIR}/output/tiny_pipeline/report/summary.json
+          -r 1e-9 --ignore provenance)
+set_tests_properties(coupling.reference_summary PROPERTIES FIXTURES_REQUIRED tiny_pipeline
+                     LABELS "quick;reference")
+
 # A failure on one rank becomes the same exception on every rank (2 ranks).
 add_executable(test_coupling_collective_error test_collective_error.cc
                ${COCOA_TEST_TOOLS}/gtest_main_mpi.cc)

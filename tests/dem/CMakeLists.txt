@@ -10,8 +10,19 @@ cocoa_unit_test(NAME dem_work_units SOURCES test_work_units.cc LIBS cocoa_dem)
 cocoa_script_test(NAME dem.determinism NP 2
   COMMAND ${COCOA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_determinism.py)
 
-# Bad input stops the run before any work, naming the entry and the limit.
+# Issue 15, item 5: the tiny box's quantiles.csv against its reference
+# (tests/dem/prm/dem.tiny_box.expected/), so that a change meant to leave the
+# results alone shows if it does not. Tolerance: the file's 10 printed
+# digits. The run is bit for bit the same for a given build and any number
+# of threads, but chaotic: 1e-13 relative on the grain density moves the
+# quantiles by up to 17 % of their range (1 % on the damping constant, by
+# up to 1.4 %), so another compiler, CPU or order of the sums moves it too;
+# regenerate it then with tools/update-references (README, "Tests").
 set(_tiny ${CMAKE_CURRENT_SOURCE_DIR}/prm/tiny_box.prm)
+cocoa_prm_test(NAME dem.tiny_box EXE cocoa-dem PRM ${_tiny}
+  TOLERANCE "-r 1e-9" OUTPUTS quantiles.csv)
+
+# Bad input stops the run before any work, naming the entry and the limit.
 cocoa_error_test(NAME dem.input.step_above_limit
   REGEX "Entry 'DEM/Time/Time step' = '1e-6'.*exceeds the stability limit 9\\.9[0-9]*e-08 s.*impact speed 5\\.23"
   COMMAND ${CMAKE_BINARY_DIR}/bin/cocoa-dem --validate ${_tiny} --set "DEM/Time/Time step=1e-6")

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Run an executable on a .prm file and compare outputs with expected files.
 # usage: run_prm_test.sh EXE NP PRM OUTDIR EXPECTED_DIR "NUMDIFF_OPTIONS" "SET;SET" FILE...
+# With COCOA_UPDATE_REFERENCES=1 (tools/update-references) the outputs are
+# copied over the expected files instead of compared with them.
 set -u
 exe=$1 np=$2 prm=$3 out=$4 expected=$5 tol=$6 sets=$7
 shift 7
@@ -17,11 +19,17 @@ fi
 status=0
 for f in "$@"; do
   if [[ ! -f $out/$f ]]; then echo "FAIL: $out/$f was not written"; status=1; continue; fi
+  if [[ ${COCOA_UPDATE_REFERENCES:-0} == 1 ]]; then
+    mkdir -p "$expected" && cp "$out/$f" "$expected/$f" || { echo "FAIL: cannot write $expected/$f"; status=1; continue; }
+    echo "updated: $expected/$f"
+    continue
+  fi
   if [[ ! -f $expected/$f ]]; then echo "FAIL: no expected file $expected/$f"; status=1; continue; fi
   # shellcheck disable=SC2086
   if ! "${COCOA_NUMDIFF:-numdiff}" -q $tol "$expected/$f" "$out/$f"; then
     echo "FAIL: $f differs from $expected/$f beyond '$tol':"
     "${COCOA_NUMDIFF:-numdiff}" -S $tol "$expected/$f" "$out/$f" | tail -20
+    echo "(if a physics change is meant to move it: tools/update-references)"
     status=1
   else
     echo "ok: $f matches $expected/$f within '$tol'"

@@ -8,6 +8,7 @@
 // the `System` section.
 #pragma once
 
+#include "common/constants.h"
 #include "common/parameters.h"
 #include "common/system.h"
 #include "dem/contact_settings.h"
@@ -41,11 +42,11 @@ namespace cocoa::dem
   {
     int threads = 1;
     // Grains
-    double r_min = 1, r_max = 2.5;
+    double r_min = 2e-4, r_max = 5e-4; ///< [m] (DEM/Grains, shared with the box)
     bool   power_law = false;
     double power_index = -3.5;
     // Body (System section)
-    double radius = 84, mass = 4.83e9, G = 6.674e-11;
+    double radius = 84, mass = 4.83e9, G = constants::G;
     // Contacts: law settings; the linear law's k_n comes from the maximum
     // overlap once the grain density is known (stiffness()).
     ContactSettings contact;
@@ -53,7 +54,7 @@ namespace cocoa::dem
     double          target_p_speed = 0; ///< [m/s] of the packed material (0: not used)
     double          p_speed_prefactor = 1.646; ///< C of v_p = C sqrt(k_n / (rho_g d)) [-]
     double          mean_diameter = 0;  ///< number-mean grain diameter 2 <r> [m]
-    double          skin        = 0.1;  ///< [m]
+    double          skin        = 1e-4; ///< [m]
     double          safety = 0.2, steps_per_collision = 20, later_steps_per_collision = 10;
     // Gravity
     double       theta = 0.5;

@@ -20,8 +20,8 @@ namespace cocoa::dem
 
   struct GrainSettings
   {
-    unsigned long count = 0;
-    double        r_min = 0, r_max = 0;
+    unsigned long count = 3000;
+    double        r_min = 2e-4, r_max = 5e-4; ///< [m]
     bool          power_law   = false; ///< else uniform in radius
     double        power_index = -3.5;  ///< n(r) ~ r^index
     double        density     = 3000;  ///< [kg/m^3]
@@ -41,14 +41,14 @@ namespace cocoa::dem
     unsigned long seed = 1;
     std::string   file;         ///< an existing packing to reuse, or empty
     bool          only = false; ///< stop after making the packing
-    double        gravity = 10;            ///< deposition gravity [m/s^2]
+    double        gravity = 100;           ///< deposition gravity [m/s^2]
     double        stiffness_factor = 0.01; ///< Y during deposition / Y
     double        damping = 2e-6;          ///< A during deposition [s]
-    double        drag = 20;               ///< deposition drag [1/s]
+    double        drag = 50;               ///< deposition drag [1/s]
     double        threshold = 1e-4;        ///< quiet: KE / (N m g r) below
     double        relax_drag = 200;        ///< relaxation drag [1/s]
     double        relax_threshold = 1e-2;  ///< quiet under the run gravity
-    double        max_time = 1;            ///< per phase [s]
+    double        max_time = 2;            ///< per phase [s]
   };
 
   struct OutputSettings
@@ -69,7 +69,7 @@ namespace cocoa::dem
     PackingSettings    packing;
     OutputSettings     output;
     LaunchRemovalSettings removal;
-    double             end_time = 0; ///< (the latest end with launch removal) [s]
+    double             end_time = 3e-3; ///< (the latest end with launch removal) [s]
     double             checkpoint_interval = 0;
     bool               resume = true;
     bool               checkpoint_at_signal = true;

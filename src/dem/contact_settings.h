@@ -15,7 +15,7 @@ namespace cocoa::dem
     // Linear spring-dashpot
     double normal_stiffness = 1e4; ///< k_n [N/m]
     double restitution      = 0.3; ///< e [-]
-    double stiffness_ratio  = 2.0 / 7.0; ///< k_t / k_n [-]
+    double stiffness_ratio  = 0.2857142857; ///< k_t / k_n [-] (2/7 as declared)
     // Tangential and rolling
     double friction           = 0.6; ///< mu [-]
     double tangential_damping = 0;   ///< eta_t / eta_n [-]

@@ -87,3 +87,7 @@ cocoa_script_test(NAME dem.resolution_study NP 2 LABELS long
   COMMAND ${COCOA_PYTHON} ${CMAKE_SOURCE_DIR}/tools/study.py
           ${CMAKE_SOURCE_DIR}/prm/studies/dem_resolution.json --bin ${CMAKE_BINARY_DIR}/bin
           --out ${CMAKE_CURRENT_BINARY_DIR}/dem_resolution)
+
+# Issue 15, item 3: the struct defaults of the box and aggregate settings are
+# the declared defaults of their entries.
+cocoa_unit_test(NAME dem_declared_defaults SOURCES test_declared_defaults.cc LIBS cocoa_dem)

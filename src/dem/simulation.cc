@@ -106,11 +106,6 @@ namespace cocoa::dem
   {
     return floor ? floor->displacement(time()) : 0;
   }
-  double
-  Simulation::floor_velocity() const
-  {
-    return floor ? floor->velocity(time()) : 0;
-  }
 
   void
   Simulation::update_walls(double t)

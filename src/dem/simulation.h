@@ -107,8 +107,6 @@ namespace cocoa::dem
     }
     double
     floor_height() const;
-    double
-    floor_velocity() const;
 
     Particles &
     grains()

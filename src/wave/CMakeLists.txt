@@ -7,7 +7,6 @@ add_library(cocoa_wave STATIC
   prestress.cc
   projectile_contact.cc
   point_evaluator.cc
-  receiver_metrics.cc
   receiver_set.cc
   settings.cc
   shape.cc
@@ -15,6 +14,7 @@ add_library(cocoa_wave STATIC
   source_load.cc
   source_time_function.cc
   stage.cc
+  tridiagonal_eigenvalue.cc
   wave_solver.cc)
 target_link_libraries(cocoa_wave cocoa_common)
 cocoa_setup_target(cocoa_wave)

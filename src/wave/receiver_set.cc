@@ -6,8 +6,8 @@
 #include "common/hdf5_file.h"
 #include "common/json.h"
 #include "common/output_directory.h"
+#include "common/receiver_metrics.h"
 #include "common/surface_receivers.h"
-#include "wave/receiver_metrics.h"
 
 #include <deal.II/base/mpi.h>
 

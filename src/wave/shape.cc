@@ -330,25 +330,6 @@ namespace cocoa::wave
     return tris;
   }
 
-  void
-  write_stl(const std::vector<std::array<Point<3>, 3>> &tris, const std::string &path)
-  {
-    std::ofstream out(path);
-    out.precision(12);
-    out << "solid cocoa\n";
-    for (const auto &t : tris)
-      {
-        Tensor<1, 3> n = cross_product_3d(t[1] - t[0], t[2] - t[0]);
-        if (n.norm() > 0)
-          n /= n.norm();
-        out << " facet normal " << n << "\n  outer loop\n";
-        for (const auto &p : t)
-          out << "   vertex " << p << "\n";
-        out << "  endloop\n endfacet\n";
-      }
-    out << "endsolid cocoa\n";
-  }
-
   Tensor<1, 3>
   direction(double lat, double lon)
   {

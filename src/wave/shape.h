@@ -120,10 +120,6 @@ namespace cocoa::wave
   std::vector<std::array<Point<3>, 3>>
   read_shape_file(const std::string &path);
 
-  /// Write triangles as an ASCII STL (for gmsh).
-  void
-  write_stl(const std::vector<std::array<Point<3>, 3>> &tris, const std::string &path);
-
   /// Unit direction of latitude/longitude [deg] in the body frame.
   Tensor<1, 3>
   direction(double latitude_deg, double longitude_deg);

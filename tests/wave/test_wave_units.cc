@@ -2,8 +2,9 @@
 // the tridiagonal eigenvalue, and the Lamb frequency equations used by the
 // free-oscillation test, checked against published values.
 #include "lamb.h"
-#include "wave/receiver_metrics.h"
+#include "common/receiver_metrics.h"
 #include "wave/source_time_function.h"
+#include "wave/tridiagonal_eigenvalue.h"
 
 #include <gtest/gtest.h>
 
@@ -59,13 +60,13 @@ TEST(ReceiverMetrics, RiseAndArrival)
       v.push_back(-1e-2 * x);
     }
   // |v| = 1e-4 at t = 0.201, 1e-3 at t = 0.210.
-  EXPECT_NEAR(rise_time(t, v, 1e-4, 1e-3), 0.009, 1e-9);
+  EXPECT_NEAR(cocoa::rise_time(t, v, 1e-4, 1e-3), 0.009, 1e-9);
   std::vector<double> speed(v.size());
   for (size_t i = 0; i < v.size(); ++i)
     speed[i] = std::abs(v[i]);
-  EXPECT_NEAR(arrival_time(t, speed, 0.05), 0.205, 1e-9);
-  EXPECT_TRUE(std::isnan(rise_time(t, v, 1e-4, 1.0)));
-  EXPECT_DOUBLE_EQ(median({3, 1, 2, NAN}), 2.0);
+  EXPECT_NEAR(cocoa::arrival_time(t, speed, 0.05), 0.205, 1e-9);
+  EXPECT_TRUE(std::isnan(cocoa::rise_time(t, v, 1e-4, 1.0)));
+  EXPECT_DOUBLE_EQ(cocoa::median({3, 1, 2, NAN}), 2.0);
 }
 
 TEST(Tridiagonal, LargestEigenvalue)

@@ -1,4 +1,4 @@
-#include "wave/receiver_metrics.h"
+#include "wave/tridiagonal_eigenvalue.h"
 
 #include <algorithm>
 #include <cmath>

@@ -7,7 +7,8 @@ provenance: version, revision, creation time).
     compare_json.py EXPECTED ACTUAL [-r REL] [-a ABS] [--ignore KEY]...
 
 With COCOA_UPDATE_REFERENCES=1 (tools/update-references) ACTUAL is copied
-over EXPECTED instead. Exit 0 if they agree, 1 with every difference listed."""
+over EXPECTED if they differ beyond the tolerance (or EXPECTED is missing)
+instead of failing. Exit 0 if they agree, 1 with every difference listed."""
 import argparse
 import json
 import os
@@ -55,16 +56,19 @@ def main():
         got = json.load(open(a.actual))
     except (OSError, ValueError) as e:
         sys.exit(f"FAIL: cannot read {a.actual}: {e}")
-    if os.environ.get("COCOA_UPDATE_REFERENCES") == "1":
+    update = os.environ.get("COCOA_UPDATE_REFERENCES") == "1"
+    try:
+        want = json.load(open(a.expected))
+    except (OSError, ValueError) as e:
+        if not update:
+            sys.exit(f"FAIL: cannot read the reference {a.expected}: {e}")
+        want = None
+    diff = list(differences(want, got, a.r, a.a, set(a.ignore))) if want is not None else ["new"]
+    if update and diff:
         os.makedirs(os.path.dirname(os.path.abspath(a.expected)), exist_ok=True)
         shutil.copyfile(a.actual, a.expected)
         print(f"updated: {a.expected}")
         return
-    try:
-        want = json.load(open(a.expected))
-    except (OSError, ValueError) as e:
-        sys.exit(f"FAIL: cannot read the reference {a.expected}: {e}")
-    diff = list(differences(want, got, a.r, a.a, set(a.ignore)))
     for line in diff:
         print("differs: " + line)
     if diff:

@@ -81,3 +81,13 @@ foreach(_dir common wave dem dispersion photometry coupling compare install)
     add_subdirectory(${_dir})
   endif()
 endforeach()
+
+# The C++ files listed in tests/tools/format_files.txt stay formatted as
+# .clang-format says (tools/check-format; issue 15, item 4).
+find_program(COCOA_CLANG_FORMAT NAMES clang-format-14 clang-format)
+if(COCOA_CLANG_FORMAT)
+  cocoa_script_test(NAME tools.format
+    COMMAND env CLANG_FORMAT=${COCOA_CLANG_FORMAT} ${CMAKE_SOURCE_DIR}/tools/check-format)
+else()
+  message(WARNING "cocoa: clang-format not found; the test tools.format is not registered")
+endif()

@@ -7,8 +7,7 @@
 namespace cocoa::wave
 {
   double
-  largest_eigenvalue_tridiagonal(const std::vector<double> &alpha,
-                                 const std::vector<double> &beta)
+  largest_eigenvalue_tridiagonal(const std::vector<double> &alpha, const std::vector<double> &beta)
   {
     const std::size_t n = alpha.size();
     if (n == 0)
@@ -17,8 +16,8 @@ namespace cocoa::wave
     double lo = std::numeric_limits<double>::max(), hi = -lo;
     for (std::size_t i = 0; i < n; ++i)
       {
-        const double r = (i > 0 ? std::abs(beta[i - 1]) : 0.0) +
-                         (i + 1 < n ? std::abs(beta[i]) : 0.0);
+        const double r =
+          (i > 0 ? std::abs(beta[i - 1]) : 0.0) + (i + 1 < n ? std::abs(beta[i]) : 0.0);
         lo = std::min(lo, alpha[i] - r);
         hi = std::max(hi, alpha[i] + r);
       }

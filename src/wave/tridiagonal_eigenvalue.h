@@ -10,6 +10,5 @@ namespace cocoa::wave
   /// @p alpha and off-diagonal @p beta (size alpha.size() - 1), by Sturm
   /// sequence bisection to relative accuracy 1e-14.
   double
-  largest_eigenvalue_tridiagonal(const std::vector<double> &alpha,
-                                 const std::vector<double> &beta);
+  largest_eigenvalue_tridiagonal(const std::vector<double> &alpha, const std::vector<double> &beta);
 } // namespace cocoa::wave

@@ -137,8 +137,8 @@ TEST(DeclaredDefaults, Box)
 TEST(DeclaredDefaults, Aggregate)
 {
   const Declared        d;
-  const Parameters      p = d.parameters();
-  const System          system = System::from_parameters(p);
+  const Parameters      p        = d.parameters();
+  const System          system   = System::from_parameters(p);
   const AggregateConfig declared = read_aggregate(p, system);
   const AggregateConfig plain{};
 

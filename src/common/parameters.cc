@@ -88,7 +88,12 @@ namespace cocoa
     const auto [sections, name] = split_path(path);
     for (const auto &s : sections)
       prm.enter_subsection(s);
-    prm.declare_entry(name, default_value, pattern, "[" + unit + "] " + doc);
+    // The pattern (bounds, choices) goes into the doc string, so that
+    // --print-parameters, which prints the doc strings, shows it.
+    std::string text = "[" + unit + "] " + doc;
+    if (dynamic_cast<const Patterns::Anything *>(&pattern) == nullptr)
+      text += " Values: " + pattern.description() + ".";
+    prm.declare_entry(name, default_value, pattern, text);
     for (std::size_t i = 0; i < sections.size(); ++i)
       prm.leave_subsection();
   }

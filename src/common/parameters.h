@@ -25,8 +25,9 @@ namespace cocoa
   split_path(const std::string &path);
 
   /// Declare the entry at @p path ("Section/Sub/Name"). The doc string shown
-  /// by --print-parameters is "[unit] doc". Use unit "-" for dimensionless
-  /// numbers and for non-numeric entries.
+  /// by --print-parameters is "[unit] doc Values: <pattern>." (the pattern's
+  /// bounds or choices; none for Patterns::Anything). Use unit "-" for
+  /// dimensionless numbers and for non-numeric entries.
   void
   declare(ParameterHandler &              prm,
           const std::string &             path,

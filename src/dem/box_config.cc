@@ -85,7 +85,7 @@ namespace cocoa::dem
             "A of the viscoelastic Hertz law, F_n ~ xi^1.5 + A sqrt(xi) dxi/dt.");
     declare(prm, D + "Contact/Normal stiffness", "1e4", P(0), "N/m",
             "k_n of the linear spring-dashpot law.");
-    declare(prm, D + "Contact/Restitution coefficient", "0.3", P(0, 1), "-",
+    declare(prm, D + "Contact/Restitution coefficient", "0.3", P(0.14, 1), "-",
             "Normal restitution of the linear spring-dashpot law (of the law "
             "with F_n >= 0; at least 0.14).");
     declare(prm, D + "Contact/Stiffness ratio", "0.2857142857", P(0), "-",

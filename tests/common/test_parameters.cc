@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <sstream>
 
 using namespace cocoa;
 
@@ -101,6 +102,22 @@ TEST(Parameters, UnknownEntryAndBadType)
     const std::string m = message_of([&] { src.read(prm, "", {"No/Such=1"}); });
     EXPECT_NE(m.find("does not exist"), std::string::npos) << m;
   }
+}
+
+// --print-parameters prints the doc strings: they carry the unit and the
+// pattern's bounds or choices.
+TEST(Parameters, PrintedWithUnitAndBounds)
+{
+  ParameterHandler prm;
+  declare(prm, "A/Restitution", "0.3", Patterns::Double(0.14, 1), "-", "Restitution.");
+  declare(prm, "A/Law", "hertz", Patterns::Selection("hertz|linear"), "-", "Contact law.");
+  declare(prm, "A/File", "", Patterns::Anything(), "path", "A file.");
+  std::ostringstream os;
+  prm.print_parameters(os, ParameterHandler::PRM);
+  const std::string s = os.str();
+  EXPECT_NE(s.find("[-] Restitution. Values: [Double 0.14...1 (inclusive)]."), std::string::npos) << s;
+  EXPECT_NE(s.find("hertz|linear"), std::string::npos) << s;
+  EXPECT_NE(s.find("[path] A file.\n"), std::string::npos) << s;
 }
 
 TEST(Epoch, ParseAndArithmetic)

@@ -33,6 +33,10 @@ cocoa_error_test(NAME dem.input.table_order
   REGEX "Floor/Table file.*bad_table.csv.*data row 3: times must increase"
   COMMAND ${CMAKE_BINARY_DIR}/bin/cocoa-dem --validate ${_tiny} --set "DEM/Floor/Driver=table"
           --set "DEM/Floor/Table file=${CMAKE_CURRENT_SOURCE_DIR}/prm/bad_table.csv")
+# The bound is in the pattern (--print-parameters shows it).
+cocoa_error_test(NAME dem.input.restitution
+  REGEX "--set 'DEM/Contact/Restitution coefficient=0\\.1'.*does not match.*Double 0\\.14\\.\\.\\.1 "
+  COMMAND ${CMAKE_BINARY_DIR}/bin/cocoa-dem --validate ${_tiny} --set "DEM/Contact/Restitution coefficient=0.1")
 cocoa_error_test(NAME dem.input.unknown_law
   REGEX "Law"
   COMMAND ${CMAKE_BINARY_DIR}/bin/cocoa-dem --validate ${_tiny} --set "DEM/Contact/Law=hooke")

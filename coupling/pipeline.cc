@@ -25,7 +25,6 @@
 
 #include <deal.II/base/mpi.h>
 
-#include <nlohmann/json.hpp>
 
 #include <chrono>
 #include <csignal>
@@ -438,9 +437,7 @@ namespace cocoa::coupling
               break; // --only: the later stages are left as they are
             const std::string sdir = dir + "/" + step.name;
             if (root) // what a signal records (common/interrupt.h)
-              set_interrupt_record(interrupted, "{\"stage\": " + nlohmann::json(step.name).dump() +
-                                                  ", \"folder\": " + nlohmann::json(sdir).dump() +
-                                                  ", \"signal\": ");
+              set_interrupt_record(interrupted, JsonObject().add("stage", step.name).add("folder", sdir));
             stop_if_interrupted(comm, "the pipeline, before the stage " + step.name);
             const Stage      stage = step.make();
             ParameterHandler sp;
@@ -527,7 +524,7 @@ namespace cocoa::coupling
               }
           }
 
-        set_interrupt_record("", "");
+        clear_interrupt_record();
         if (root)
           {
             std::error_code ec;

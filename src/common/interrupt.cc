@@ -1,5 +1,7 @@
 #include "common/interrupt.h"
 
+#include "common/json.h"
+
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -19,7 +21,8 @@ namespace cocoa
     char                   temporaries[max_temporaries][max_path];
     volatile sig_atomic_t  temporary_used[max_temporaries];
     char                   record_path[max_path];
-    char                   record_text[8192];
+    char                   record_head[8192]; // the record's text before the signal's number
+    char                   record_tail[8192]; // and after it
     volatile sig_atomic_t  record_set = 0;
     volatile sig_atomic_t  received   = 0;
     std::atomic<int>       polling{0};
@@ -40,9 +43,9 @@ namespace cocoa
       char digits[16];
       for (int i = 0; i < n; ++i)
         digits[i] = number[n - 1 - i];
-      ssize_t ignored = ::write(fd, record_text, std::strlen(record_text));
+      ssize_t ignored = ::write(fd, record_head, std::strlen(record_head));
       ignored         = ::write(fd, digits, n);
-      ignored         = ::write(fd, "}\n", 2);
+      ignored         = ::write(fd, record_tail, std::strlen(record_tail));
       (void)ignored;
       ::close(fd);
     }
@@ -135,14 +138,29 @@ namespace cocoa
   }
 
   void
-  set_interrupt_record(const std::string &path, const std::string &text)
+  set_interrupt_record(const std::string &path, const JsonObject &record)
   {
     record_set = 0;
-    if (path.empty() || path.size() >= max_path || text.size() >= sizeof record_text)
+    // A string no member holds marks where the number goes.
+    const std::string marker = "\"cocoa-interrupt-record-signal-number\"";
+    JsonObject        r      = record;
+    r.add("signal", marker.substr(1, marker.size() - 2));
+    const std::string text = r.str() + "\n";
+    const std::size_t at   = text.find(marker);
+    const std::string head = text.substr(0, at), tail = text.substr(at + marker.size());
+    if (path.empty() || path.size() >= max_path || head.size() >= sizeof record_head ||
+        tail.size() >= sizeof record_tail)
       return;
     std::memcpy(record_path, path.c_str(), path.size() + 1);
-    std::memcpy(record_text, text.c_str(), text.size() + 1);
+    std::memcpy(record_head, head.c_str(), head.size() + 1);
+    std::memcpy(record_tail, tail.c_str(), tail.size() + 1);
     record_set = 1;
+  }
+
+  void
+  clear_interrupt_record()
+  {
+    record_set = 0;
   }
 
   void

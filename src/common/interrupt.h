@@ -60,11 +60,17 @@ namespace cocoa
   unregister_temporary(const std::string &path);
 
   /// The file written when a signal ends the run (at once or after a
-  /// checkpoint): @p path gets @p text followed by the signal's number and
-  /// a closing brace ("" clears the record). @p text is a JSON object left
-  /// open: {"stage": "dem", "signal": 
+  /// checkpoint): @p path gets the JSON object @p record, its members, then
+  /// "signal" (the signal's number), then its provenance (JsonObject::str(),
+  /// rendered now: created_utc is the time of this call). The handler only
+  /// writes the prepared text around the number.
+  class JsonObject; // common/json.h
   void
-  set_interrupt_record(const std::string &path, const std::string &text);
+  set_interrupt_record(const std::string &path, const JsonObject &record);
+
+  /// No record to write (a run that ended normally).
+  void
+  clear_interrupt_record();
 
   /// Write the record now, for @p signal (after a stage stopped cleanly).
   void

@@ -3,6 +3,7 @@
 #include "common/error.h"
 #include "common/hash.h"
 #include "common/hdf5_file.h"
+#include "common/interrupt.h"
 #include "common/json.h"
 #include "common/output_directory.h"
 #include "common/provenance.h"
@@ -12,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <regex>
 
@@ -128,4 +130,25 @@ TEST(Provenance, ContentHashIgnoresOnlyProvenance)
   write_file_atomically("c.json", j.str());
   EXPECT_NE(content_hash("a.json"), content_hash("c.json"));
   EXPECT_THROW(content_hash("no_such.h5"), InputError);
+}
+
+TEST(Json, InterruptRecordIsJsonWithSignalAndProvenance)
+{
+  // What a signal writes (common/interrupt.h): prepared through JsonObject,
+  // the number written by the handler between the prepared texts.
+  set_interrupt_record("interrupted.json", JsonObject().add("stage", "dem").add("folder", "a \"b\"\\c"));
+  write_interrupt_record(15);
+  const auto r = read_json("interrupted.json");
+  std::vector<std::string> keys;
+  for (const auto &[k, v] : r.items())
+    keys.push_back(k);
+  EXPECT_EQ(keys, (std::vector<std::string>{"stage", "folder", "signal", "provenance"}));
+  EXPECT_EQ(r["stage"].get<std::string>(), "dem");
+  EXPECT_EQ(r["folder"].get<std::string>(), "a \"b\"\\c");
+  EXPECT_EQ(r["signal"].get<int>(), 15);
+  EXPECT_EQ(r["provenance"]["cocoa_revision"].get<std::string>(), revision());
+  clear_interrupt_record();
+  std::filesystem::remove("interrupted.json");
+  write_interrupt_record(2);
+  EXPECT_FALSE(std::filesystem::exists("interrupted.json")) << "a cleared record is not written";
 }

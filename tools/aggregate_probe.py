@@ -38,6 +38,7 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 from calibrate import rayleigh_ratio, theil_sen  # noqa: E402
+from cocoapy import CocoaReadError, read_h5, read_json  # noqa: E402
 
 
 class InputError(Exception):
@@ -46,22 +47,20 @@ class InputError(Exception):
 
 def read_run(folder):
     """Receivers of an aggregate run; InputError names the file."""
-    import h5py
     path = os.path.join(folder, "surface_history.h5")
     if not os.path.exists(path):
         raise InputError(f"'{path}' does not exist (expected a cocoa-dem aggregate run)")
-    with h5py.File(path, "r") as f:
-        for name in ["time", "receivers/position", "receivers/theta_deg", "receivers/depth",
-                     "radial/velocity", "velocity"]:
-            if name not in f:
-                raise InputError(f"'{path}' has no dataset '{name}'")
-        r = dict(t=f["time"][:], pos=f["receivers/position"][:], theta=f["receivers/theta_deg"][:],
-                 depth=f["receivers/depth"][:], vr=f["radial/velocity"][:], v=f["velocity"][:])
+    try:
+        f, _ = read_h5(path, ["time", "receivers/position", "receivers/theta_deg", "receivers/depth",
+                              "radial/velocity", "velocity"])
+    except CocoaReadError as e:
+        raise InputError(str(e))
+    r = dict(t=f["time"], pos=f["receivers/position"], theta=f["receivers/theta_deg"],
+             depth=f["receivers/depth"], vr=f["radial/velocity"], v=f["velocity"])
     summary = os.path.join(folder, "summary.json")
     if not os.path.exists(summary):
         raise InputError(f"'{summary}' does not exist (the run did not finish)")
-    with open(summary) as f:
-        r["summary"] = json.load(f)
+    r["summary"] = read_json(summary)
     r["speed"] = np.linalg.norm(r["v"], axis=2)
     return r
 

@@ -30,7 +30,7 @@ import argparse, math, os, subprocess, sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import numpy as np
-from cocoapy import write_json  # noqa: E402
+from cocoapy import CocoaReadError, read_h5, write_json  # noqa: E402
 
 
 def rayleigh_ratio(vp, vs):
@@ -64,21 +64,16 @@ def theil_sen(x, y):
 
 def read_history(folder, max_depth=7.0):
     """Surface receivers' geometry, first arrival and peak time of v_r."""
-    import h5py
     path = os.path.join(folder, "surface_history.h5")
     if not os.path.exists(path):
         raise SystemExit(f"calibrate: '{path}' does not exist")
-    with h5py.File(path, "r") as f:
-        for name in ["time", "receivers/position", "receivers/theta_deg", "receivers/depth",
-                     "radial/velocity", "velocity"]:
-            if name not in f:
-                raise SystemExit(f"calibrate: '{path}' has no dataset '{name}'")
-        t = f["time"][:]
-        pos = f["receivers/position"][:]
-        th = f["receivers/theta_deg"][:]
-        dep = f["receivers/depth"][:]
-        vr = f["radial/velocity"][:]
-        v = f["velocity"][:]
+    try:
+        f, _ = read_h5(path, ["time", "receivers/position", "receivers/theta_deg", "receivers/depth",
+                              "radial/velocity", "velocity"])
+    except CocoaReadError as e:
+        raise SystemExit(f"calibrate: {e}")
+    t, pos, th, dep = f["time"], f["receivers/position"], f["receivers/theta_deg"], f["receivers/depth"]
+    vr, v = f["radial/velocity"], f["velocity"]
     keep = dep <= max_depth + 1e-9
     speed = np.linalg.norm(v, axis=2)
     peak_speed = speed.max(axis=0)

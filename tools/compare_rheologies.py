@@ -19,13 +19,12 @@ arrival-time RMS over the same bins is reported beside it as a metric not
 used to choose. Writes OUT/rheologies.csv (per bin and run), OUT/rheologies.json
 (the agreement numbers and energy budgets) and OUT/rheologies.png.
 """
-import argparse, math, os, sys
+import argparse, os, sys
 
-import h5py
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from cocoapy import read_json, write_json  # noqa: E402
+from cocoapy import read_h5, read_json, write_json  # noqa: E402
 
 
 def peaks(run_dir, t_end, max_depth):
@@ -33,16 +32,17 @@ def peaks(run_dir, t_end, max_depth):
     path = os.path.join(run_dir, "surface_history.h5")
     if not os.path.exists(path):
         sys.exit(f"compare_rheologies: '{path}' does not exist")
-    with h5py.File(path, "r") as h:
-        t = h["time"][:]
-        keep = t <= t_end + 1e-9
-        theta = h["receivers/theta_deg"][:]
-        depth = h["receivers/depth"][:]
-        vr = h["radial/velocity"][keep]
-        ar = h["radial/acceleration"][keep]
-        ur = h["radial/displacement"][keep]
-        speed = np.linalg.norm(h["velocity"][keep], axis=2)
-        t = t[keep]
+    h, _ = read_h5(path, ["time", "receivers/theta_deg", "receivers/depth", "radial/velocity",
+                          "radial/acceleration", "radial/displacement", "velocity"])
+    t = h["time"]
+    keep = t <= t_end + 1e-9
+    theta = h["receivers/theta_deg"]
+    depth = h["receivers/depth"]
+    vr = h["radial/velocity"][keep]
+    ar = h["radial/acceleration"][keep]
+    ur = h["radial/displacement"][keep]
+    speed = np.linalg.norm(h["velocity"][keep], axis=2)
+    t = t[keep]
     sel = depth <= max_depth + 1e-9
     out = {"theta": theta[sel], "vr": vr.max(axis=0)[sel], "ar": ar.max(axis=0)[sel],
            "ur": ur.max(axis=0)[sel], "vr_abs": np.abs(vr).max(axis=0)[sel]}
@@ -70,8 +70,8 @@ def binned(p, width):
 
 
 def end_time(run_dir):
-    with h5py.File(os.path.join(run_dir, "surface_history.h5"), "r") as h:
-        return float(h["time"][-1])
+    h, _ = read_h5(os.path.join(run_dir, "surface_history.h5"), ["time"])
+    return float(h["time"][-1])
 
 
 def main():

@@ -9,8 +9,10 @@ import json
 import os
 import sys
 
-import h5py
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from cocoapy import read_h5  # noqa: E402
 
 
 def weighted_quantile(values, weights, q):
@@ -24,13 +26,13 @@ def weighted_quantile(values, weights, q):
 
 
 def launch_statistics(run_dir):
-    with h5py.File(os.path.join(run_dir, "launches.h5")) as f:
-        r = f["radius_m"][()]
-        v = f["velocity_m_s"][()].reshape(-1, 3)
-    with h5py.File(os.path.join(run_dir, "final_state.h5")) as f:
-        rb = f["radius_m"][()]
-        state = f["state"][()]
-        t_end = float(f.attrs["time_s"]) if "time_s" in f.attrs else float("nan")
+    f, _ = read_h5(os.path.join(run_dir, "launches.h5"), ["radius_m", "velocity_m_s"])
+    r = f["radius_m"]
+    v = f["velocity_m_s"].reshape(-1, 3)
+    f, attrs = read_h5(os.path.join(run_dir, "final_state.h5"), ["radius_m", "state"])
+    rb = f["radius_m"]
+    state = f["state"]
+    t_end = float(attrs["time_s"]) if "time_s" in attrs else float("nan")
     free = float(np.sum(rb[state != 1] ** 3))
     m = r ** 3
     s = np.linalg.norm(v, axis=1) if len(r) else np.zeros(0)

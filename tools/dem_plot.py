@@ -12,6 +12,7 @@
 """
 import argparse
 import os
+import sys
 
 import h5py
 import matplotlib
@@ -20,9 +21,12 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from cocoapy import read_csv  # noqa: E402
+
 
 def table(path):
-    return np.genfromtxt(path, delimiter=",", names=True)
+    return read_csv(path)
 
 
 def quantiles(args):

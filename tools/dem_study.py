@@ -22,7 +22,6 @@ so rerunning resumes. Writes into the study folder:
   study_<name>.png   lofted fraction and median launch speed per run.
 """
 import csv
-import json
 import os
 import subprocess
 import sys
@@ -32,6 +31,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from dem_launch_stats import launch_statistics  # noqa: E402
+from cocoapy import read_json, write_json  # noqa: E402
 
 METRICS = ["fraction", "speed_p10", "speed_p50", "speed_p90"]
 
@@ -55,7 +55,7 @@ def complete(rdir, sets):
     man = os.path.join(rdir, "dem.run.json")
     if not (os.path.exists(marker) and os.path.exists(man)):
         return False
-    return json.load(open(marker)).get("set") == sets and json.load(open(man)).get("status") == "complete"
+    return read_json(marker).get("set") == sets and read_json(man).get("status") == "complete"
 
 
 def run_study(path, st, here, a):
@@ -92,11 +92,10 @@ def run_study(path, st, here, a):
                         sys.exit(f"study: box {rdir} failed (exit {r.returncode}; {out}/study.log); "
                                  "rerun to resume")
                     wall = time.time() - t0
-                    with open(os.path.join(rdir, "study_run.json.tmp"), "w") as f:
-                        json.dump({"set": sets, "wall_time_s": wall}, f)
-                    os.replace(os.path.join(rdir, "study_run.json.tmp"), os.path.join(rdir, "study_run.json"))
+                    write_json(os.path.join(rdir, "study_run.json"), {"set": sets, "wall_time_s": wall},
+                               like=os.path.join(rdir, "dem.run.json"))
                 else:
-                    wall = json.load(open(os.path.join(rdir, "study_run.json"))).get("wall_time_s", float("nan"))
+                    wall = read_json(os.path.join(rdir, "study_run.json")).get("wall_time_s", float("nan"))
                 s = launch_statistics(rdir)
                 rows.append({"run": run["name"], "value": run.get("value", ""), "pulse": pulse, "seed": seed,
                              **{m: s[m] for m in METRICS}, "n_grains": s["n_grains"],

@@ -13,11 +13,14 @@ by which the pipeline raises the launch and ballistic heights) and end time
 (the table's end plus --flight, as Coupling/DEM/Flight time).
 """
 import argparse
-import csv
 import json
 import os
+import sys
 
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from cocoapy import read_csv  # noqa: E402
 
 
 def main():
@@ -27,9 +30,10 @@ def main():
     ap.add_argument("--interval", type=float, default=1e-3)
     ap.add_argument("--flight", type=float, default=1.5)
     a = ap.parse_args()
-    with open(os.path.join(a.floor_dir, "floor_bins.csv")) as f:
-        bins = [r for r in csv.DictReader(f)
-                if int(float(r["run_dem"])) == 1 and float(r["peak_velocity_m_s"]) > 0]
+    table = read_csv(os.path.join(a.floor_dir, "floor_bins.csv"),
+                     numeric=["theta_deg", "run_dem", "peak_velocity_m_s", "gravity_m_s2", "lowest_displacement_m"])
+    bins = [{k: v[i] for k, v in table.items()} for i in range(len(table["theta_deg"]))]
+    bins = [r for r in bins if int(r["run_dem"]) == 1 and r["peak_velocity_m_s"] > 0]
     bins.sort(key=lambda r: float(r["peak_velocity_m_s"]))
     v = np.array([float(r["peak_velocity_m_s"]) for r in bins])
     mid = int(np.argmin(np.abs(np.log(v) - 0.5 * np.log(v[0] * v[-1]))))
@@ -39,7 +43,8 @@ def main():
     for name, b in pick.items():
         th = float(b["theta_deg"])
         src = os.path.join(a.floor_dir, f"theta_{th:05.1f}.csv")
-        t = np.loadtxt(src, delimiter=",", skiprows=1, usecols=(0, 1, 2))
+        pulse = read_csv(src, numeric=["time_s", "displacement_m", "velocity_m_s"])
+        t = np.column_stack([pulse["time_s"], pulse["displacement_m"], pulse["velocity_m_s"]])
         tt = np.arange(t[0, 0], t[-1, 0] + 0.5 * a.interval, a.interval)
         tt[-1] = min(tt[-1], t[-1, 0])
         d = np.interp(tt, t[:, 0], t[:, 1])

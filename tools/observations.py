@@ -18,6 +18,8 @@ import math
 
 import numpy as np
 
+from cocoapy import CocoaReadError, read_csv
+
 COLUMNS = ["id", "quantity", "value", "uncertainty", "unit", "aperture_arcsec", "band",
            "t_start_d", "t_end_d", "level_mag", "compared_with", "source"]
 QUANTITIES = {"peak_brightening": "mag", "return_time": "d", "fading_rate": "mag/d"}
@@ -94,23 +96,21 @@ def read_observations(path):
 
 
 def read_curves(path):
-    """lightcurve_apertures.csv as {aperture_arcsec: {column: array}}, each
-    sorted by days_after_impact."""
-    with open(path, newline="") as f:
-        rows = list(csv.DictReader(f))
-    if not rows:
+    """lightcurve_apertures.csv (cocoapy.read_csv) as {aperture_arcsec:
+    {column: array}}, in the file's order of apertures, each sorted by
+    days_after_impact."""
+    columns = ("days_after_impact",) + CURVE_COLUMNS
+    try:
+        t = read_csv(path, numeric=["aperture_arcsec", *columns])
+    except CocoaReadError as e:
+        raise ObservationError(str(e))
+    if t["aperture_arcsec"].size == 0:
         raise ObservationError(f"{path}: no rows")
-    for c in ("aperture_arcsec", "days_after_impact") + CURVE_COLUMNS:
-        if c not in rows[0]:
-            raise ObservationError(f"{path}: missing column '{c}'")
-    curves = {}
-    for r in rows:
-        curves.setdefault(float(r["aperture_arcsec"]), []).append(r)
     out = {}
-    for ap, rs in curves.items():
-        rs.sort(key=lambda r: float(r["days_after_impact"]))
-        out[ap] = {c: np.array([float(r[c]) if r[c] not in ("", "nan") else math.nan for r in rs])
-                   for c in ("days_after_impact",) + CURVE_COLUMNS}
+    for ap in dict.fromkeys(t["aperture_arcsec"].tolist()):
+        on = np.flatnonzero(t["aperture_arcsec"] == ap)
+        on = on[np.argsort(t["days_after_impact"][on], kind="stable")]
+        out[ap] = {c: t[c][on] for c in columns}
     return out
 
 

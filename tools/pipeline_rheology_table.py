@@ -3,20 +3,22 @@
 table (doc/wave.md): lofted mass, fraction above the escape speed, optical
 depth at +167 s, peak brightening in each aperture of lightcurve_apertures.csv.
 usage: pipeline_rheology_table.py RESULTS_DIR NAME..."""
-import csv, json, os, sys
+import os, sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from cocoapy import read_csv, read_json  # noqa: E402
 
 root, names = sys.argv[1], sys.argv[2:]
 rows = []
 apertures = None
 for n in names:
-    s = json.load(open(os.path.join(root, n, "report", "summary.json")))
+    s = read_json(os.path.join(root, n, "report", "summary.json"))
     peak = {}
-    with open(os.path.join(root, n, "photometry", "lightcurve_apertures.csv")) as f:
-        for r in csv.DictReader(f):
-            a = float(r["aperture_arcsec"])
-            d = float(r["delta_mag"])
-            if d < peak.get(a, (0, 0))[0]:
-                peak[a] = (d, float(r["days_after_impact"]))
+    lc = read_csv(os.path.join(root, n, "photometry", "lightcurve_apertures.csv"),
+                  numeric=["aperture_arcsec", "delta_mag", "days_after_impact"])
+    for a, d, day in zip(lc["aperture_arcsec"], lc["delta_mag"], lc["days_after_impact"]):
+        if d < peak.get(a, (0, 0))[0]:
+            peak[a] = (d, day)
     apertures = sorted(peak)
     rows.append((n, s, peak))
 print("| wave rheology | lofted mass [kg] | above escape | tau at +167 s (layer) | "

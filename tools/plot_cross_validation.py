@@ -26,13 +26,11 @@ import matplotlib  # noqa: E402
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import cocoa_plots  # noqa: E402
+from cocoapy import read_csv  # noqa: E402
 
 
 def summary(d):
-    with open(os.path.join(d, "surface_summary.csv")) as f:
-        head = f.readline().strip().split(",")
-        data = np.loadtxt(f, delimiter=",", ndmin=2)
-    return {h: data[:, i] for i, h in enumerate(head)}
+    return read_csv(os.path.join(d, "surface_summary.csv"))
 
 
 def binned(theta, y, width=10.0):

@@ -26,6 +26,7 @@ import argparse, json, math, os, subprocess, sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import cocoa_plots as cp
 import numpy as np
+from cocoapy import read_json, write_json  # noqa: E402
 
 METRICS = ["median_peak_vr_m_s", "median_peak_ar_m_s2", "median_peak_ur_m", "median_rise_time_s",
            "median_arrival_time_s"]
@@ -97,8 +98,8 @@ def main():
         marker = os.path.join(rdir, "study_run.json")
         done = False
         if os.path.exists(marker) and os.path.exists(os.path.join(rdir, "wave.run.json")):
-            rec = json.load(open(marker))
-            man = json.load(open(os.path.join(rdir, "wave.run.json")))
+            rec = read_json(marker)
+            man = read_json(os.path.join(rdir, "wave.run.json"))
             done = rec.get("set") == sets and man.get("status") == "complete"
         print(f"study {st['name']}: run {k + 1}/{len(st['runs'])} '{name}' "
               f"({'complete, skipped' if done else 'running'})", flush=True)
@@ -110,9 +111,7 @@ def main():
             r = subprocess.run(cmd)
             if r.returncode != 0:
                 sys.exit(f"study: run '{name}' failed (exit {r.returncode}); rerun to resume")
-            with open(marker + ".tmp", "w") as f:
-                json.dump({"set": sets}, f)
-            os.replace(marker + ".tmp", marker)
+            write_json(marker, {"set": sets}, like=os.path.join(rdir, "wave.run.json"))
         tables[name] = cp.read_csv(os.path.join(rdir, "theta_bins.csv"))
     if a.task is not None:
         return

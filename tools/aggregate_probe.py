@@ -31,14 +31,14 @@ In --linearity mode the runs differ only in the projectile's momentum
 (IMPULSE, relative); per receiver used in all runs the peak outward v_r
 divided by the impulse, relative to the first run, is reported (1 = linear).
 """
-import argparse, json, math, os, sys
+import argparse, math, os, sys
 
 import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 from calibrate import rayleigh_ratio, theil_sen  # noqa: E402
-from cocoapy import CocoaReadError, read_h5, read_json  # noqa: E402
+from cocoapy import CocoaReadError, read_h5, read_json, write_json  # noqa: E402
 
 
 class InputError(Exception):
@@ -215,6 +215,7 @@ def main():
                     raise InputError(f"'{item}': expected DIR=IMPULSE")
                 folder, imp = item.rsplit("=", 1)
                 runs.append((load(folder), float(imp)))
+            source = os.path.join(a.linearity[0].rsplit("=", 1)[0], "surface_history.h5")
             res = linearity(runs, calm, a.signal_to_background)
             for row in res["rows"]:
                 print(f"impulse {row['impulse']:g}: median peak v_r {row['median_peak_vr_m_s']:.3e} m/s, "
@@ -226,6 +227,7 @@ def main():
         else:
             if not a.run:
                 ap.error("RUN_DIR or --linearity is required")
+            source = os.path.join(a.run, "surface_history.h5")
             res = probe(load(a.run), calm, a.fraction, a.signal_to_background,
                         (a.min_chord, a.max_chord))
             print(f"v_p = {res['p_speed_m_s']:.2f} m/s (target {res['target_p_speed_m_s']}), "
@@ -237,10 +239,7 @@ def main():
     except InputError as e:
         sys.exit(f"aggregate_probe: error: {e}")
     if a.out:
-        tmp = a.out + ".tmp"
-        with open(tmp, "w") as f:
-            json.dump(res, f, indent=2)
-        os.replace(tmp, a.out)
+        write_json(a.out, res, like=source)  # NaN as null
 
 
 if __name__ == "__main__":

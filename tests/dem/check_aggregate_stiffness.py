@@ -74,6 +74,7 @@ for target in (100.0, 50.0):
     check(r.returncode == 0, "the probe analysis ran")
     if r.returncode == 0:
         p = json.load(open(os.path.join(out, "probe.json")))
+        p["p_speed_m_s"] = math.nan if p["p_speed_m_s"] is None else p["p_speed_m_s"]  # NaN is written as null
         check(abs(p["p_speed_m_s"] / target - 1) < 0.1,
               f"measured P speed {p['p_speed_m_s']:.2f} m/s within 10 % of the target {target:g} m/s "
               f"({p['n_fitted']} receivers)")

@@ -44,7 +44,7 @@ import h5py
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from cocoapy import read_prm  # noqa: E402
+from cocoapy import read_csv, read_prm  # noqa: E402
 
 
 def packing_of(run_dir, p):
@@ -189,8 +189,8 @@ def quantiles(args):
 
 
 def load(path):
-    a = np.genfromtxt(path, delimiter=",", names=True)
-    return a
+    """A quantiles.csv (cocoa-dem's, or the one written above) as {column: array}."""
+    return read_csv(path, numeric=["time_s", "bottom_height_m", "top_height_m", "bottom_vz_m_s", "top_vz_m_s"])
 
 
 def compare(args):

@@ -2,6 +2,7 @@
 add_library(cocoa_coupling STATIC
   box_placement.cc
   collective_error.cc
+  crater_zone.cc
   dem_bins_stage.cc
   dem_launches.cc
   ejecta_builder.cc

@@ -128,7 +128,7 @@ namespace cocoa::coupling
 
   LaunchStatistics
   launch_statistics(const DemLaunches &l, const DemBed &bed, double v_esc, double v_sys,
-                    double rising_speed)
+                    double rising_speed, double floor_velocity)
   {
     LaunchStatistics s;
     if (double(bed.radius.size()) != l.n_grains)
@@ -153,7 +153,7 @@ namespace cocoa::coupling
             continue;
           }
         s.free_mass += m;
-        if (!launched[i] && bed.velocity[i][2] > rising_speed)
+        if (!launched[i] && bed.velocity[i][2] - floor_velocity > rising_speed)
           unrecorded += m;
       }
     std::vector<double> speed, elevation, mass;

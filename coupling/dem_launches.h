@@ -55,8 +55,10 @@ namespace cocoa::coupling
     double      elevation_p10 = 0, elevation_p50 = 0, elevation_p90 = 0; ///< above the horizontal [deg]
     double      fraction_above_escape = 0, fraction_above_system_escape = 0; ///< of launched mass
     /// Free grains not recorded as launched that rise at the end of the run
-    /// faster than @p rising_speed: their mass / free mass (a diagnostic of
-    /// the launch criterion; small when the run was long enough).
+    /// faster than @p rising_speed relative to the floor (which moves at
+    /// @p floor_velocity then: a held truncated pulse): their mass / free
+    /// mass (a diagnostic of the launch criterion; small when the run was
+    /// long enough).
     double unrecorded_rising_fraction = 0;
   };
 
@@ -70,5 +72,6 @@ namespace cocoa::coupling
                     const DemBed &     bed,
                     double             escape_speed,
                     double             system_escape_speed,
-                    double             rising_speed);
+                    double             rising_speed,
+                    double             floor_velocity);
 } // namespace cocoa::coupling

@@ -7,6 +7,7 @@
 #include "coupling/dem_launches.h"
 #include "coupling/ejecta_builder.h"
 #include "coupling/ejecta_cohesion.h"
+#include "coupling/crater_zone.h"
 #include "coupling/ejecta_crater.h"
 #include "coupling/floor_stage.h"
 
@@ -102,8 +103,7 @@ namespace cocoa::coupling
       cocoa::declare(prm, K + "Cone half-angle", "62.5", Double(0, 90), "deg",
                      "Half-angle of the ejecta cone about the impact site's normal (DART: "
                      "opening angle 125 +/- 10 deg, Li et al. 2023).");
-      cocoa::declare(prm, K + "Source radius", "15", Double(0), "m",
-                     "Launch points lie within this distance of the impact point.");
+      declare_crater_radius(prm); // launch points lie within the crater
       cocoa::declare(prm, K + "Seed", "20220927", Integer(0), "-",
                      "Seed of the crater ejecta's macro-particles.");
       cocoa::declare(prm, C + "Ejecta/Seed", "20220926", Integer(0), "-",
@@ -145,7 +145,7 @@ namespace cocoa::coupling
         throw p.error(K + "Maximum speed", "must exceed the minimum speed.");
       s.crater.mu                  = p.in_open_interval(K + "Scaling exponent mu", 0, 1, "mu");
       s.crater.cone_half_angle_deg = p.in_open_interval(K + "Cone half-angle", 0, 90, "a half-angle");
-      s.crater.source_radius       = p.positive(K + "Source radius");
+      s.crater.source_radius       = crater_radius(p);
       s.crater.seed                = p.get_integer(K + "Seed");
       s.ejecta.seed             = p.get_integer(C + "Ejecta/Seed");
       s.ejecta.surface_rotation = p.get_bool(C + "Ejecta/Include surface rotation");
@@ -170,25 +170,30 @@ namespace cocoa::coupling
                          "elevation_p50_deg", "elevation_p90_deg", "fraction_above_escape",
                          "fraction_above_system_escape", "unrecorded_rising_fraction",
                          "cohesion_radius_m", "mass_fraction_above_cohesion_radius",
-                         "impacted_hemisphere_share"});
+                         "impacted_hemisphere_share", "crater_fraction"});
       // Speed distribution over the body: mass per log-spaced speed bin.
       const int           nh = 60;
       const double        h_lo = 1e-4, h_hi = 10;
       std::vector<double> hist(nh, 0.0);
       double total = 0, shaken_regolith = 0, above = 0, above_sys = 0, max_unrecorded = 0;
+      double excavated = 0; // regolith inside the crater [kg]
       double total_hemisphere = 0, held = 0, s_c_hemisphere = 0; // [kg], [kg], [kg m]
       std::size_t n_run = 0;
       for (std::size_t b = 0; b < bins.size(); ++b)
         {
           const FloorBin &fb = bins[b];
-          const double    M_reg = fb.area_m2 * m_area;
+          // The regolith outside the crater (inside, it is excavated).
+          const double M_reg = fb.area_m2 * m_area * (1 - fb.crater_fraction);
+          excavated += fb.area_m2 * m_area * fb.crater_fraction;
           if (!fb.run_dem)
             {
               lofting.row({fb.theta_deg, fb.area_m2, M_reg, 0, NAN, NAN, 0, 0, 0, NAN, NAN, NAN,
                            NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN,
-                           impacted_share(fb.lo_deg, fb.hi_deg)});
-              log << "ejecta: theta " << fb.theta_deg
-                  << " deg: skipped (floor too weak to loft anything), no lofted mass\n";
+                           impacted_share(fb.lo_deg, fb.hi_deg), fb.crater_fraction});
+              log << "ejecta: theta " << fb.theta_deg << " deg: skipped ("
+                  << (fb.crater_fraction >= 1 - 1e-12 ? "inside the crater: excavated, not shaken"
+                                                      : "floor too weak to loft anything")
+                  << "), no lofted mass\n";
               continue;
             }
           ++n_run;
@@ -198,7 +203,7 @@ namespace cocoa::coupling
           const DemBed           bed = DemBed::read(dir + "/final_state.h5");
           const LaunchStatistics st  = launch_statistics(*launches[b], bed, sys.escape_speed(),
                                                         sys.system_escape_speed(),
-                                                        0.01 * fb.peak_velocity);
+                                                        0.01 * fb.peak_velocity, fb.final_velocity);
           if (std::abs(st.density / s.layer.density - 1) > 1e-6)
             throw InputError("The DEM box of '" + dir + "' has grains of density " +
                              std::to_string(st.density) + " kg/m^3, the regolith (Coupling/"
@@ -232,7 +237,7 @@ namespace cocoa::coupling
                        double(st.n_launched), st.fraction, M_lofted, st.speed_p10, st.speed_p50,
                        st.speed_p90, st.elevation_p10, st.elevation_p50, st.elevation_p90,
                        st.fraction_above_escape, st.fraction_above_system_escape,
-                       st.unrecorded_rising_fraction, s_c, f_free, share});
+                       st.unrecorded_rising_fraction, s_c, f_free, share, fb.crater_fraction});
           char buf[300];
           std::snprintf(buf, sizeof buf,
                         "ejecta: theta %5.1f deg: %zu of %zu free grains launched (%.1f %% of the "
@@ -322,6 +327,7 @@ namespace cocoa::coupling
         .add("system_escape_speed_m_s", sys.system_escape_speed())
         .add("regolith_mass_of_dem_bins_kg", shaken_regolith)
         .add("regolith_mass_of_body_kg", total_regolith)
+        .add("regolith_mass_in_crater_kg", excavated)
         .add("regolith_mass_per_area_kg_m2", m_area)
         .add("layer_thickness_m", s.layer.thickness)
         .add("n_bins", double(bins.size()))

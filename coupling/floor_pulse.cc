@@ -111,6 +111,8 @@ namespace cocoa::coupling
           w.truncated = false;
         }
     }
+    if (w.truncated && !s.taper_truncated_end)
+      w.taper_end = false;
     w.t_end = std::min(w.t_end, t.back());
     return w;
   }

@@ -26,6 +26,13 @@ namespace cocoa::coupling
     /// Length of the sin^2 taper at each end of the window, inside the
     /// quiet stretches [s] (at most quiet_duration).
     double taper = 0.05;
+    /// A pulse cut by the end of the record: false (the default) ends the
+    /// window at the record's last sample without a taper, so that the
+    /// table ends at the floor's last velocity, which the DEM holds (no
+    /// deceleration is imposed that the wave did not compute); true tapers
+    /// it to rest inside the pulse, which decelerates the floor by about
+    /// v_end pi / (2 taper) and launches grains the record does not.
+    bool taper_truncated_end = false;
   };
 
   /// The main pulse of a history v(t).
@@ -36,7 +43,8 @@ namespace cocoa::coupling
     double t_start = 0, t_end = 0; ///< the window, tapers included [s]
     bool   taper_start = true, taper_end = true; ///< whether each end is tapered
     /// The record ends before the pulse is over (the last quiet_duration
-    /// of the record is not quiet): the end is tapered inside the pulse.
+    /// of the record is not quiet): the window ends at the record's end,
+    /// tapered inside the pulse only if taper_truncated_end.
     bool truncated = false;
   };
 
@@ -80,7 +88,10 @@ namespace cocoa::coupling
   /// by the sin^2 tapers, integrated by the trapezoidal rule for the
   /// displacement (so that the table's displacement and velocity agree), and
   /// shifted so that the window starts at @p delay; a first row at t = 0
-  /// holds the floor at rest.
+  /// holds the floor at rest. A window without an end taper (a truncated
+  /// pulse, PulseWindowSettings::taper_truncated_end false) ends at the
+  /// floor's last velocity, which the DEM's table reader holds after the
+  /// last row (dem::FloorTable).
   FloorTableRows
   make_floor_table(const std::vector<double> &t,
                    const std::vector<double> &v,

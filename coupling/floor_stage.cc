@@ -4,6 +4,7 @@
 #include "common/error.h"
 #include "common/hdf5_file.h"
 #include "common/json.h"
+#include "coupling/crater_zone.h"
 #include "coupling/floor_pulse.h"
 #include "coupling/local_gravity.h"
 #include "coupling/surface_history.h"
@@ -28,6 +29,8 @@ namespace cocoa::coupling
       double              interval = 1e-4, delay = 1e-3;
       bool                local_gravity = true;
       double              gravity       = 0;
+      bool                exclude_crater = true;
+      double              crater_radius  = 15; ///< [m]
     };
 
     FloorSettings
@@ -40,6 +43,10 @@ namespace cocoa::coupling
       s.window.quiet_fraction = p.in_open_interval(F + "Quiet fraction", 0, 1, "a fraction");
       s.window.quiet_duration = p.positive(F + "Quiet duration");
       s.window.taper          = p.non_negative(F + "Taper");
+      const std::string end   = p.get(F + "Truncated pulse end");
+      s.window.taper_truncated_end = end == "taper";
+      s.exclude_crater        = p.get_bool(F + "Exclude crater zone");
+      s.crater_radius         = crater_radius(p);
       if (s.window.taper > s.window.quiet_duration)
         throw p.error(F + "Taper", "the taper must not be longer than 'Quiet duration' (" +
                                      p.get(F + "Quiet duration") + " s): it lies inside the quiet stretches.");
@@ -85,6 +92,18 @@ namespace cocoa::coupling
         "sin^2 taper at each end of the window, inside the quiet stretches, so "
         "that the table starts and ends at rest (it adds at most quiet fraction x "
         "peak |v| x pi / (2 taper) to the floor's acceleration there).");
+      d("Truncated pulse end", "hold", Selection("hold|taper"), "-",
+        "A pulse that the wave record cuts off (the floor still moving at the "
+        "record's end): 'hold' ends its table at the floor's last velocity, which "
+        "the DEM box keeps (no deceleration that the wave did not compute; "
+        "launches after the record are missed); 'taper' brings it to rest within "
+        "'Taper', decelerating the floor by about v_end pi / (2 taper), which "
+        "launches grains the record does not (the two bound what a longer record "
+        "would give; doc/pipeline.md).");
+      d("Exclude crater zone", "true", Bool(), "-",
+        "Bins inside Coupling/Crater/Radius run no DEM box and a bin straddling "
+        "it lofts only its regolith outside (the crater's regolith is excavated: "
+        "crater ejecta). false: every bin is shaken as the wave stage says.");
       d("Table interval", "1e-4", Double(0), "s",
         "Row spacing of the floor table (the wave's samples are interpolated by "
         "cubic Hermite segments; the DEM interpolates the table linearly).");
@@ -95,6 +114,7 @@ namespace cocoa::coupling
         "Gravity of each bin's DEM box: 'local' (the mean over the bin's band of "
         "the normal component of Dimorphos' self-gravity, Didymos' tide and the "
         "centrifugal term of the synchronous rotation) or a number.");
+      declare_crater_radius(prm);
     }
 
     std::string
@@ -123,11 +143,16 @@ namespace cocoa::coupling
                        "window_start_s", "window_end_s", "delay_s", "peak_time_s",
                        "peak_velocity_m_s", "peak_outward_acceleration_m_s2",
                        "peak_inward_acceleration_m_s2", "lowest_displacement_m",
-                       "final_displacement_m", "truncated", "run_dem"});
-      std::size_t n_run = 0, n_truncated = 0;
-      std::string skipped;
+                       "final_displacement_m", "truncated", "run_dem", "crater_fraction",
+                       "final_velocity_m_s"});
+      std::size_t n_run = 0, n_truncated = 0, n_crater = 0;
+      std::string skipped, in_crater;
       for (const ThetaBin &b : bins)
         {
+          const double f_crater =
+            s.exclude_crater ? crater_area_fraction(b.lo_deg, b.hi_deg, s.crater_radius,
+                                                    ctx.system.dimorphos_radius)
+                             : 0.0;
           std::vector<std::vector<double>> hist;
           for (std::size_t r : b.receivers)
             hist.push_back(h.velocity_history(r));
@@ -148,7 +173,8 @@ namespace cocoa::coupling
               write_file_atomically(ctx.output.file(fb.name() + ".csv"), rest.csv());
               const double g = s.local_gravity ? bg.mean : s.gravity;
               table.row({b.theta_deg, b.lo_deg, b.hi_deg, b.area_m2, double(b.receivers.size()), g,
-                         bg.min, bg.max, 0, h.time.back(), s.delay, 0, 0, 0, 0, 0, 0, 1, 0});
+                         bg.min, bg.max, 0, h.time.back(), s.delay, 0, 0, 0, 0, 0, 0, 1, 0,
+                         f_crater, 0});
               skipped += (skipped.empty() ? "" : ", ") + fmt("%g", b.theta_deg);
               ++n_truncated;
               log << "floor: theta " << b.theta_deg
@@ -167,26 +193,39 @@ namespace cocoa::coupling
           // is skipped only when neither reaches g.
           const bool lofts = std::max(rows.peak_inward_acceleration(),
                                       rows.peak_outward_acceleration()) >= g;
+          // A bin wholly inside the crater is excavated, not shaken.
+          const bool excavated = f_crater >= 1 - 1e-12;
+          const bool run_dem   = lofts && !excavated;
           write_file_atomically(ctx.output.file(name + ".csv"), rows.csv());
           table.row({b.theta_deg, b.lo_deg, b.hi_deg, b.area_m2, double(b.receivers.size()), g,
                      bg.min, bg.max, w.t_start, w.t_end, s.delay, w.t_peak, rows.peak_velocity(),
                      rows.peak_outward_acceleration(), rows.peak_inward_acceleration(),
                      rows.lowest_displacement(), rows.final_displacement(),
-                     w.truncated ? 1.0 : 0.0, lofts ? 1.0 : 0.0});
-          n_run += lofts;
+                     w.truncated ? 1.0 : 0.0, run_dem ? 1.0 : 0.0, f_crater, rows.velocity.back()});
+          n_run += run_dem;
           n_truncated += w.truncated;
-          if (!lofts)
+          if (excavated)
+            {
+              in_crater += (in_crater.empty() ? "" : ", ") + fmt("%g", b.theta_deg);
+              ++n_crater;
+            }
+          else if (!lofts)
             skipped += (skipped.empty() ? "" : ", ") + fmt("%g", b.theta_deg);
           char buf[400];
           std::snprintf(buf, sizeof buf,
                         "floor: theta %5.1f deg: %zu receivers, window %.3f-%.3f s%s, peak "
                         "outward v %.3g m/s, accel. +%.3g / -%.3g m/s^2, dip %.3g m, "
-                        "g %.4g m/s^2%s\n",
+                        "g %.4g m/s^2%s%s\n",
                         b.theta_deg, b.receivers.size(), w.t_start, w.t_end,
                         w.truncated ? " (cut by the record's end)" : "", rows.peak_velocity(),
                         rows.peak_outward_acceleration(), rows.peak_inward_acceleration(),
                         -rows.lowest_displacement(), g,
-                        lofts ? "" : ": too weak to loft anything (|a| < g), DEM skipped");
+                        excavated ? ": inside the crater (excavated), DEM skipped"
+                        : lofts   ? ""
+                                  : ": too weak to loft anything (|a| < g), DEM skipped",
+                        f_crater > 0 && !excavated
+                          ? fmt(" (%.0f %% of its area inside the crater, not lofted)", 100 * f_crater).c_str()
+                          : "");
           log << buf;
         }
       table.write(ctx.output.file("floor_bins.csv"));
@@ -196,6 +235,10 @@ namespace cocoa::coupling
         .add("n_bins_run", double(n_run))
         .add("n_bins_skipped", double(bins.size() - n_run))
         .add("skipped_theta_deg", skipped)
+        .add("n_bins_in_crater", double(n_crater))
+        .add("crater_theta_deg", in_crater)
+        .add("crater_radius_m", s.exclude_crater ? s.crater_radius : 0.0)
+        .add("truncated_pulse_end", s.window.taper_truncated_end ? "taper" : "hold")
         .add("n_bins_truncated", double(n_truncated))
         .add("record_end_s", h.time.back())
         .add("median_over", "the radial velocity of the receivers of the bin's ring at most " +
@@ -203,9 +246,12 @@ namespace cocoa::coupling
       write_file_atomically(ctx.output.file("floor_summary.json"), j.str());
       log << "floor: " << n_run << " of " << bins.size() << " bins shaken enough to run the DEM"
           << (skipped.empty() ? "" : "; skipped (|a| < g): theta = " + skipped + " deg")
+          << (in_crater.empty() ? "" : "; inside the crater: theta = " + in_crater + " deg")
           << (n_truncated ? "; " + std::to_string(n_truncated) +
-                              " bins' pulses are cut by the end of the wave record "
-                              "(raise Wave/Time stepping/End time)"
+                              " bins' pulses are cut by the end of the wave record (" +
+                              (s.window.taper_truncated_end ? "tapered to rest"
+                                                            : "held at their last velocity") +
+                              "; raise Wave/Time stepping/End time)"
                           : "")
           << std::endl;
     }
@@ -224,7 +270,8 @@ namespace cocoa::coupling
     t.require({"theta_deg", "theta_low_deg", "theta_high_deg", "area_m2", "gravity_m_s2",
                "window_start_s", "window_end_s", "delay_s", "peak_velocity_m_s",
                "peak_outward_acceleration_m_s2", "peak_inward_acceleration_m_s2",
-               "lowest_displacement_m", "final_displacement_m", "truncated", "run_dem"});
+               "lowest_displacement_m", "final_displacement_m", "truncated", "run_dem",
+               "crater_fraction", "final_velocity_m_s"});
     if (t.rows() == 0)
       throw InputError("'" + path + "' lists no bins.");
     std::vector<FloorBin> out(t.rows());
@@ -241,6 +288,8 @@ namespace cocoa::coupling
         b.lowest_displacement = c("lowest_displacement_m");
         b.final_displacement  = c("final_displacement_m");
         b.truncated = c("truncated") != 0, b.run_dem = c("run_dem") != 0;
+        b.crater_fraction = c("crater_fraction");
+        b.final_velocity  = c("final_velocity_m_s");
         auto row = [&](const std::string &why) {
           return InputError("'" + path + "', data row " + std::to_string(k + 1) + ": " + why);
         };
@@ -248,6 +297,8 @@ namespace cocoa::coupling
           throw row("theta_deg must lie in [theta_low_deg, theta_high_deg] within 0..180.");
         if (!(b.area_m2 > 0) || !(b.gravity > 0))
           throw row("area_m2 and gravity_m_s2 must be positive.");
+        if (!(b.crater_fraction >= 0 && b.crater_fraction <= 1))
+          throw row("crater_fraction must lie in [0, 1].");
         if (!(b.window_end > b.window_start) || !(b.delay > 0))
           throw row("the window must have window_end_s > window_start_s and a positive delay_s.");
         if (k > 0 && !(b.theta_deg > out[k - 1].theta_deg))

@@ -22,7 +22,11 @@ namespace cocoa::coupling
     double peak_velocity = 0;    ///< largest outward floor velocity [m/s]
     double peak_outward_acceleration = 0, peak_inward_acceleration = 0; ///< [m/s^2]
     double lowest_displacement = 0, final_displacement = 0; ///< [m]
+    double final_velocity = 0; ///< the table's last velocity (0 unless a held truncated pulse) [m/s]
     bool   truncated = false, run_dem = false;
+    /// Fraction of the bin's area inside the crater (excavated, not
+    /// lofted; coupling/crater_zone.h) [-]
+    double crater_fraction = 0;
 
     /// "theta_030.0": the bin's file and folder name.
     std::string

@@ -49,13 +49,13 @@ namespace cocoa::dem
   double
   FloorTable::displacement(double t) const
   {
-    return interpolate(disp, t);
+    return t > time.back() ? disp.back() + vel.back() * (t - time.back()) : interpolate(disp, t);
   }
 
   double
   FloorTable::velocity(double t) const
   {
-    return t > time.back() ? 0 : interpolate(vel, t);
+    return interpolate(vel, t);
   }
 
   double
@@ -91,6 +91,8 @@ namespace cocoa::dem
     os << "table '" << path << "': " << time.size() << " rows, t = "
        << time.front() << " .. " << time.back() << " s, peak speed "
        << peak_speed() << " m/s";
+    if (vel.back() != 0)
+      os << ", moving on at " << vel.back() << " m/s after its end";
     return os.str();
   }
 } // namespace cocoa::dem

@@ -1,7 +1,10 @@
 // A floor motion read from a table: CSV with header
 // time_s,displacement_m,velocity_m_s (doc/exchange.md, coupling -> dem).
 // Linear interpolation between rows; zero before the first row; after the
-// last row the displacement holds and the velocity is zero.
+// last row the floor keeps the last row's velocity (at rest if the table
+// ends at rest, as a complete pulse's does; a pulse cut by the end of the
+// wave record ends moving, and the floor then moves on uniformly: no
+// deceleration is imposed that the record does not hold).
 #pragma once
 
 #include "dem/floor_motion.h"
@@ -25,7 +28,7 @@ namespace cocoa::dem
     velocity(double t) const override;
     double
     peak_speed() const override;
-    /// The last row's time.
+    /// The last row's time: the floor no longer accelerates after it.
     double
     end_time() const override;
     double

@@ -91,7 +91,7 @@ TEST(LaunchStatistics, FractionsByMassByHand)
   const DemLaunches l = DemLaunches::read(tmp("launches.h5"));
   const DemBed      b = DemBed::read(tmp("final_state.h5"));
   const double v_esc = 0.0876, v_sys = 0.2426;
-  const LaunchStatistics s = launch_statistics(l, b, v_esc, v_sys, 0.01);
+  const LaunchStatistics s = launch_statistics(l, b, v_esc, v_sys, 0.01, 0);
   const double m1 = sphere_mass(2000, 2e-3), m2 = m1, m3 = sphere_mass(2000, 3e-3);
   EXPECT_NEAR(s.density, 2000, 1e-9);
   EXPECT_EQ(s.n_glued, 1u);
@@ -107,6 +107,9 @@ TEST(LaunchStatistics, FractionsByMassByHand)
   EXPECT_NEAR(s.elevation_p10, 45, 1e-9);
   // grain 2 rises at 0.2 m/s at the end without being counted
   EXPECT_NEAR(s.unrecorded_rising_fraction, m2 / (m1 + m2 + m3), 1e-12);
+  // ... but not on a floor that still rises at 0.2 m/s (a held pulse): it
+  // rides with it
+  EXPECT_EQ(launch_statistics(l, b, v_esc, v_sys, 0.01, 0.2).unrecorded_rising_fraction, 0.0);
 }
 
 TEST(Ejecta, MassScalingGeometryAndSizes)
@@ -213,7 +216,7 @@ TEST(ExchangeFiles, InconsistentOrTruncatedFilesAreNamed)
   try
     {
       launch_statistics(DemLaunches::read(tmp("launches.h5")), DemBed::read(tmp("other_state.h5")),
-                        1, 1, 0);
+                        1, 1, 0, 0);
       FAIL() << "no error";
     }
   catch (const InputError &e)
@@ -248,9 +251,9 @@ TEST(ExchangeFiles, InconsistentOrTruncatedFilesAreNamed)
     std::ofstream f(tmp("floor_bins.csv"));
     f << "theta_deg,theta_low_deg,theta_high_deg,area_m2,gravity_m_s2,window_start_s,window_end_s,"
          "delay_s,peak_velocity_m_s,peak_outward_acceleration_m_s2,peak_inward_acceleration_m_s2,"
-         "lowest_displacement_m,final_displacement_m,truncated,run_dem\n"
-         "10,5,15,100,4e-5,0.1,0.5,1e-3,0.1,1,1,0,0,0,1\n"
-         "5,0,10,100,4e-5,0.1,0.5,1e-3,0.1,1,1,0,0,0,1\n";
+         "lowest_displacement_m,final_displacement_m,truncated,run_dem,crater_fraction,final_velocity_m_s\n"
+         "10,5,15,100,4e-5,0.1,0.5,1e-3,0.1,1,1,0,0,0,1,0,0\n"
+         "5,0,10,100,4e-5,0.1,0.5,1e-3,0.1,1,1,0,0,0,1,0,0\n";
   }
   try
     {
@@ -261,6 +264,25 @@ TEST(ExchangeFiles, InconsistentOrTruncatedFilesAreNamed)
     {
       const std::string m = e.what();
       EXPECT_NE(m.find("floor_bins.csv', data row 2"), std::string::npos) << m;
+    }
+  // ... and with a crater fraction outside [0, 1]
+  {
+    std::ofstream f(tmp("floor_bins.csv"));
+    f << "theta_deg,theta_low_deg,theta_high_deg,area_m2,gravity_m_s2,window_start_s,window_end_s,"
+         "delay_s,peak_velocity_m_s,peak_outward_acceleration_m_s2,peak_inward_acceleration_m_s2,"
+         "lowest_displacement_m,final_displacement_m,truncated,run_dem,crater_fraction,final_velocity_m_s\n"
+         "5,0,10,100,4e-5,0.1,0.5,1e-3,0.1,1,1,0,0,0,1,0.5,0\n"
+         "10,5,15,100,4e-5,0.1,0.5,1e-3,0.1,1,1,0,0,0,1,1.5,0\n";
+  }
+  try
+    {
+      read_floor_bins(tmp("floor_bins.csv"));
+      FAIL() << "no error";
+    }
+  catch (const InputError &e)
+    {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("data row 2: crater_fraction"), std::string::npos) << m;
     }
 }
 

@@ -4,6 +4,7 @@
 #include "common/error.h"
 #include "common/parameters.h"
 #include "common/system.h"
+#include "coupling/crater_zone.h"
 #include "coupling/floor_pulse.h"
 #include "coupling/local_gravity.h"
 
@@ -139,11 +140,28 @@ TEST(FloorTable, QuietStretchesDelimitTheMainPulse)
       else
         EXPECT_LT(w.t_start, 1.0 - gap - 0.1 + 0.01);
     }
-  // A pulse cut by the end of the record is flagged.
+  // A pulse cut by the end of the record is flagged; by default its table
+  // ends at the floor's last velocity (held by the DEM), not tapered to rest.
   std::vector<double> v;
   for (double x : t)
     v.push_back(pulse(x, 1.0, 2.9, 0.2));
-  EXPECT_TRUE(find_main_pulse(t, v, PulseWindowSettings()).truncated);
+  const PulseWindow wt = find_main_pulse(t, v, PulseWindowSettings());
+  EXPECT_TRUE(wt.truncated);
+  EXPECT_FALSE(wt.taper_end);
+  EXPECT_EQ(wt.t_end, t.back());
+  const FloorTableRows held = make_floor_table(t, v, wt, PulseWindowSettings(), 1e-4, 1e-3);
+  EXPECT_NEAR(held.velocity.back(), v.back(), 1e-12);
+  EXPECT_GT(held.velocity.back(), 0.5); // the pulse is still near its peak
+  // Tapered on request: it ends at rest, with the deceleration the taper
+  // imposes (about v_end pi / (2 taper)), far above the pulse's own.
+  PulseWindowSettings tapered;
+  tapered.taper_truncated_end = true;
+  const PulseWindow    wtt  = find_main_pulse(t, v, tapered);
+  const FloorTableRows rest = make_floor_table(t, v, wtt, tapered, 1e-4, 1e-3);
+  EXPECT_TRUE(wtt.taper_end);
+  EXPECT_NEAR(rest.velocity.back(), 0, 1e-12);
+  EXPECT_GT(rest.peak_inward_acceleration(), 0.5 * v.back() * M_PI / (2 * tapered.taper));
+  EXPECT_GT(rest.peak_inward_acceleration(), 3 * held.peak_inward_acceleration());
   // A pulse at the very start (theta = 0: the impact point) starts there.
   std::vector<double> v0;
   for (double x : t)
@@ -202,4 +220,23 @@ TEST(LocalGravity, SelfGravityTideAndRotation)
       EXPECT_NEAR(std::hypot(p[0], p[1], p[2]), R, 1e-9);
       EXPECT_NEAR(std::acos(std::min(1.0, c)), th, 1e-7);
     }
+}
+
+TEST(CraterZone, AreaFractionOfBands)
+{
+  const double R = 84, r = 15, a = r / R; // the nominal: a = 10.2 deg
+  const double d = M_PI / 180;
+  // Wholly inside, wholly outside, and straddling (spherical-band areas).
+  EXPECT_DOUBLE_EQ(crater_area_fraction(0, 2.5, r, R), 1.0);
+  EXPECT_DOUBLE_EQ(crater_area_fraction(2.5, 7.5, r, R), 1.0);
+  EXPECT_DOUBLE_EQ(crater_area_fraction(12.5, 17.5, r, R), 0.0);
+  EXPECT_NEAR(crater_area_fraction(7.5, 12.5, r, R),
+              (std::cos(7.5 * d) - std::cos(a)) / (std::cos(7.5 * d) - std::cos(12.5 * d)), 1e-14);
+  // The fractions of a partition weight the bands' areas to the cap's area.
+  double cap = 0;
+  for (double lo = 0; lo < 180; lo += 5)
+    cap += crater_area_fraction(lo, lo + 5, r, R) * (std::cos(lo * d) - std::cos((lo + 5) * d));
+  EXPECT_NEAR(cap, 1 - std::cos(a), 1e-14);
+  EXPECT_DOUBLE_EQ(crater_area_fraction(0, 180, 0, R), 0.0);
+  EXPECT_THROW(crater_area_fraction(10, 5, r, R), InputError);
 }

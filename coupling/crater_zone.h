@@ -1,0 +1,27 @@
+// The crater zone: the surface within the crater's radius of the impact
+// point. Its regolith is excavated by the impact (it is the crater ejecta's,
+// coupling/ejecta_crater.h), so it is not shaken off: the floor stage runs
+// no DEM box for a bin inside it and the ejecta stage lofts only the part of
+// a bin's regolith outside it. One radius serves both (Coupling/Crater).
+#pragma once
+
+#include "common/parameters.h"
+
+namespace cocoa::coupling
+{
+  /// Declare Coupling/Crater/Radius (every stage that uses it declares it
+  /// through this function, so the entry, its default and its doc are one).
+  void
+  declare_crater_radius(ParameterHandler &prm);
+
+  /// The radius declared above [m] (InputError if not positive).
+  double
+  crater_radius(const Parameters &p);
+
+  /// Fraction [0, 1] of the area of the band lo_deg <= theta <= hi_deg
+  /// (angles from the impact point on a sphere of @p body_radius) that lies
+  /// within the crater's cap, of angular radius crater_radius / body_radius
+  /// (the crater's radius measured along the surface).
+  double
+  crater_area_fraction(double lo_deg, double hi_deg, double crater_radius, double body_radius);
+} // namespace cocoa::coupling

@@ -86,6 +86,16 @@ namespace cocoa
   }
 
   int
+  agreed_interrupt_signal(MPI_Comm comm)
+  {
+    int mine = received, any = 0;
+    MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_MAX, comm);
+    if (any && !received)
+      received = any;
+    return any;
+  }
+
+  int
   interrupt_exit_code(int signal)
   {
     return 128 + signal;

@@ -10,6 +10,8 @@
 
 #include "common/error.h"
 
+#include <mpi.h>
+
 #include <string>
 
 namespace cocoa
@@ -21,6 +23,12 @@ namespace cocoa
   /// The signal received so far (0: none).
   int
   interrupt_signal();
+
+  /// The signal received so far by any rank of @p comm (collective; 0:
+  /// none); a rank that got none takes it as its own, so that every rank
+  /// stops alike.
+  int
+  agreed_interrupt_signal(MPI_Comm comm);
 
   /// The exit code of a run ended by @p signal: 128 + signal.
   int

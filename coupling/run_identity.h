@@ -10,7 +10,8 @@ namespace cocoa::coupling
 {
   /// @p text (parameters as parameters_as_text() prints them, then "# input
   /// PATH HASH" lines) with every entry listed in @p dropped left out (the
-  /// thread count; what to do at a signal) and, in every value and input
+  /// thread count; what to do at a signal; when the wave checkpoints, which
+  /// leaves its results as they are) and, in every value and input
   /// line, a path that starts with one of the folders of @p folders
   /// replaced by its placeholder ({"results/dimorphos", "<output>"}). Two runs of the same physics in
   /// other folders, on other node shapes, get the same identity, so that a
@@ -19,5 +20,7 @@ namespace cocoa::coupling
   run_identity(const std::string &                                     text,
                const std::vector<std::pair<std::string, std::string>> &folders,
                const std::vector<std::string> &dropped = {"DEM/Threads",
-                                                          "DEM/Checkpoint/At signal"});
+                                                          "DEM/Checkpoint/At signal",
+                                                          "Wave/Checkpoint/Interval",
+                                                          "Wave/Checkpoint/At signal"});
 } // namespace cocoa::coupling

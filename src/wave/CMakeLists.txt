@@ -1,5 +1,6 @@
 add_library(cocoa_wave STATIC
   attenuation.cc
+  checkpoint.cc
   elastic_operator.cc
   mesh.cc
   newmark_integrator.cc

@@ -54,6 +54,20 @@ namespace cocoa::wave
       return k;
     }
 
+    /// Position X_n along d [m] and velocity V_{n-1/2} [m/s] (for
+    /// checkpoints), and back.
+    double
+    position() const
+    {
+      return X;
+    }
+    void
+    set_state(double position, double velocity)
+    {
+      X = position;
+      V = velocity;
+    }
+
   private:
     double m, v0, k;
     double X = 0, V;

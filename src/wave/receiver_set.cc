@@ -212,6 +212,85 @@ namespace cocoa::wave
 
   namespace
   {
+    template <class T>
+    void
+    put(std::vector<double> &out, const std::vector<T> &a)
+    {
+      out.push_back(double(a.size()));
+      for (const auto &x : a)
+        out.push_back(double(x));
+    }
+    void
+    put(std::vector<double> &out, const std::vector<std::array<double, 3>> &a)
+    {
+      out.push_back(double(a.size()));
+      for (const auto &x : a)
+        out.insert(out.end(), x.begin(), x.end());
+    }
+    /// Reads what put() wrote, checking the counts.
+    struct Taker
+    {
+      const std::vector<double> &in;
+      std::size_t                k = 0;
+      std::size_t
+      count(std::size_t width)
+      {
+        if (k >= in.size() || in[k] < 0 || k + 1 + std::size_t(in[k]) * width > in.size())
+          throw InputError("A wave checkpoint's receiver histories are malformed.");
+        return std::size_t(in[k++]);
+      }
+      template <class T>
+      void
+      take(std::vector<T> &a)
+      {
+        a.resize(count(1));
+        for (auto &x : a)
+          x = T(in[k++]);
+      }
+      void
+      take(std::vector<std::array<double, 3>> &a)
+      {
+        a.resize(count(3));
+        for (auto &x : a)
+          for (auto &c : x)
+            c = in[k++];
+      }
+    };
+  } // namespace
+
+  std::vector<double>
+  ReceiverSet::save_state() const
+  {
+    std::vector<double> out;
+    put(out, times);
+    put(out, u_hist);
+    put(out, v_hist);
+    put(out, a_hist);
+    put(out, section_v);
+    put(out, section_steps);
+    put(out, section_times_done);
+    return out;
+  }
+
+  void
+  ReceiverSet::load_state(const std::vector<double> &state)
+  {
+    Taker t{state};
+    t.take(times);
+    t.take(u_hist);
+    t.take(v_hist);
+    t.take(a_hist);
+    t.take(section_v);
+    t.take(section_steps);
+    t.take(section_times_done);
+    if (t.k != state.size() || u_hist.size() != times.size() * receivers->local_points().size() ||
+        section_v.size() != section_steps.size() * section->local_points().size())
+      throw InputError("A wave checkpoint's receiver histories do not fit this run's "
+                       "receivers on this rank (another mesh, receiver set or partition).");
+  }
+
+  namespace
+  {
     /// Gather per-point data [n_samples x n_local x 3] from all ranks into
     /// [n_samples x n_points x 3] on rank 0.
     std::vector<double>

@@ -51,6 +51,13 @@ namespace cocoa::wave
     record(unsigned long step, double dt, const VectorType &u, const VectorType &v,
            const VectorType &a);
 
+    /// The samples recorded so far on this rank, flat (for checkpoints),
+    /// and back (on the same partition; InputError if malformed).
+    std::vector<double>
+    save_state() const;
+    void
+    load_state(const std::vector<double> &state);
+
     unsigned
     n_receivers() const
     {

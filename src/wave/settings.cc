@@ -54,6 +54,20 @@ namespace cocoa::wave
       "Relative residual at which CG stops in each implicit step.");
     d("Time stepping/Progress interval", "10", Double(0), "s",
       "Wall time between progress lines.");
+    d("Checkpoint/Interval", "0", Double(0), "s",
+      "Simulated time between checkpoints of the explicit scheme (0: none): the "
+      "displacement, velocity, memory variables, plastic state, projectile, receiver "
+      "histories and energy tally after a whole step, in the output directory "
+      "(wave_checkpoint.h5 and one wave_checkpoint.stepN.rankK.h5 per rank; removed when "
+      "the run completes). A restart continues bit for bit; it needs the same number "
+      "of ranks.");
+    d("Checkpoint/At signal", "true", Bool(), "-",
+      "At SIGTERM or SIGINT (a batch system's time limit, Ctrl-C), write a checkpoint "
+      "after the current step and stop (exit code 143 or 130); false: stop without one "
+      "(a rerun continues from the last periodic checkpoint, if any).");
+    d("Checkpoint/Resume", "true", Bool(), "-",
+      "If the output directory holds a checkpoint of this same run (same parameters "
+      "and inputs, same number of ranks), continue from it.");
 
     d("Mesh/Type", "gmsh ball",
       Selection("gmsh ball|built-in ball|gmsh ellipsoid|shape model|gmsh file|cube"), "-",
@@ -253,7 +267,14 @@ namespace cocoa::wave
     s.time_step       = p.non_negative("Wave/Time stepping/Time step");
     s.safety_factor   = p.get_double("Wave/Time stepping/Safety factor");
     s.progress_interval = p.get_double("Wave/Time stepping/Progress interval");
+    s.checkpoint_interval  = p.non_negative("Wave/Checkpoint/Interval");
+    s.checkpoint_at_signal = p.get_bool("Wave/Checkpoint/At signal");
+    s.checkpoint_resume    = p.get_bool("Wave/Checkpoint/Resume");
     s.scheme            = p.get("Wave/Time stepping/Scheme");
+    if (s.checkpoint_interval > 0 && s.scheme == "implicit")
+      throw p.error("Wave/Checkpoint/Interval",
+                    "checkpoints are implemented for the explicit scheme only; set it to 0 "
+                    "or Wave/Time stepping/Scheme = explicit.");
     s.implicit.backend  = p.get("Wave/Time stepping/Implicit/Backend");
     s.implicit.preconditioner = p.get("Wave/Time stepping/Implicit/Preconditioner");
 #ifndef DEAL_II_TRILINOS_WITH_MUELU

@@ -141,6 +141,9 @@ namespace cocoa::wave
     std::string      scheme = "explicit"; ///< explicit (leapfrog) or implicit (Newmark)
     ImplicitSettings implicit;
     double           progress_interval = 10; ///< [s] of wall time
+    double           checkpoint_interval = 0;  ///< [s] simulated; 0 = none
+    bool             checkpoint_at_signal = true;
+    bool             checkpoint_resume    = true;
     /// Derived from the System.
     double body_radius = 84;
     double body_mass   = 4.83e9;

@@ -58,6 +58,18 @@ namespace cocoa::wave
   }
 
   void
+  SnapshotWriter::resume_after(const std::vector<double> &times)
+  {
+    records.clear();
+    char stem[64];
+    for (double t : times)
+      {
+        std::snprintf(stem, sizeof stem, "snapshot_%04zu.pvtu", records.size());
+        records.emplace_back(t, stem);
+      }
+  }
+
+  void
   SnapshotWriter::write(double t, const VectorType &u, const VectorType &v)
   {
     MPI_Comm       comm = dof_handler.get_communicator();

@@ -28,6 +28,11 @@ namespace cocoa::wave
     void
     write(double t, const VectorType &u, const VectorType &v);
 
+    /// A resumed run: the snapshots of these times were written before
+    /// (snapshot_0000 ... in order), the next one follows them.
+    void
+    resume_after(const std::vector<double> &times);
+
     const std::vector<std::pair<double, std::string>> &
     written() const
     {

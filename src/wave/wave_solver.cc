@@ -2,10 +2,12 @@
 
 #include "common/csv.h"
 #include "common/error.h"
+#include "common/interrupt.h"
 #include "common/json.h"
 #include "common/output_directory.h"
 #include "common/progress.h"
 #include "wave/attenuation.h"
+#include "wave/checkpoint.h"
 #include "wave/mesh.h"
 #include "wave/newmark_integrator.h"
 #include "wave/prestress.h"
@@ -98,6 +100,15 @@ namespace cocoa::wave
     double initial_energy();
     void   check_plastic_state() const;
     void   describe_rheology();
+    /// The state after @p steps whole steps, for a checkpoint.
+    CheckpointState checkpoint_state(unsigned long steps, const ReceiverSet *receivers,
+                                     const SnapshotWriter *snapshots, double reference_energy,
+                                     double body_work, const RunSummary &summary) const;
+    /// Continue from a checkpoint of this run in @p out, if there is one:
+    /// returns the steps done (0: none).
+    unsigned long resume(OutputDirectory &out, ReceiverSet *receivers,
+                         SnapshotWriter *snapshots, CsvWriter &energy_csv,
+                         double &reference_energy, double &body_work, RunSummary &summary);
 
     WaveSettings              s;
     MPI_Comm                  comm;
@@ -137,6 +148,7 @@ namespace cocoa::wave
     double                              energy_at_start = 0; ///< E_{-1/2} [J]
     double                              n_qpoints = 1; ///< quadrature points, all ranks
     double prestress_outside = 0; ///< fraction of them where the prestress violates yield
+    std::vector<double> energy_rows; ///< of energy.csv so far, row-major (checkpoints)
   };
 
   void
@@ -602,13 +614,20 @@ namespace cocoa::wave
 
   /// One row of energy.csv at t_{n+1/2}, and the run's extremes.
   void
-  record(const StepInfo &info, double time, CsvWriter *csv, RunSummary &summary)
+  record(const StepInfo &info, double time, CsvWriter *csv, RunSummary &summary,
+         std::vector<double> *rows = nullptr)
   {
     if (csv)
-      csv->row({time, info.source_work, info.kinetic_half, info.stored, info.attenuation,
-                info.plastic, info.prestress_work, info.balance, info.discrete,
-                info.yielded_fraction, info.momentum[0], info.momentum[1], info.momentum[2],
-                info.impulse[0], info.impulse[1], info.impulse[2]});
+      {
+        const std::vector<double> row = {
+          time, info.source_work, info.kinetic_half, info.stored, info.attenuation,
+          info.plastic, info.prestress_work, info.balance, info.discrete,
+          info.yielded_fraction, info.momentum[0], info.momentum[1], info.momentum[2],
+          info.impulse[0], info.impulse[1], info.impulse[2]};
+        csv->row(row);
+        if (rows)
+          rows->insert(rows->end(), row.begin(), row.end());
+      }
     summary.momentum              = info.momentum;
     summary.final_discrete_energy = info.discrete;
     summary.last                  = info;
@@ -668,14 +687,27 @@ namespace cocoa::wave
     if (s.scheme == "implicit")
       return run_implicit(out, receivers.get(), snapshots.get(), snapshot_every, energy_csv);
 
-    Progress     progress("wave", n_steps, verbose && out, s.progress_interval);
     const double P        = s.source.momentum;
     const double t_source = time_function ? time_function->end_time() : 0.0;
     double       reference_energy = 0, body_work = 0;
     RunSummary   summary;
     summary.time_step = dt;
+    const unsigned long checkpoint_every =
+      s.checkpoint_interval > 0
+        ? std::max<unsigned long>(1, std::llround(s.checkpoint_interval / dt))
+        : 0;
+    const unsigned long start =
+      out && s.checkpoint_resume
+        ? resume(*out, receivers.get(), snapshots.get(), energy_csv, reference_energy,
+                 body_work, summary)
+        : 0;
+    Progress progress("wave", n_steps, verbose && out, s.progress_interval, start);
+    // A signal during the stepping only sets a flag, polled after each step.
+    std::unique_ptr<InterruptPolling> polling;
+    if (out)
+      polling = std::make_unique<InterruptPolling>();
     Timer timer;
-    for (unsigned long n = 0; n < n_steps; ++n)
+    for (unsigned long n = start; n < n_steps; ++n)
       {
         const double t = n * dt;
         if (receivers && receivers->due(n, dt))
@@ -774,15 +806,50 @@ namespace cocoa::wave
               }
             if (observer && (n + 1) % observe_every == 0)
               observer(info);
-            record(info, t + 0.5 * dt, out ? &energy_csv : nullptr, summary);
+            record(info, t + 0.5 * dt, out ? &energy_csv : nullptr, summary, &energy_rows);
           }
         progress.update(n + 1, t + dt);
+        // Checkpoints after a whole step: at the interval and at a signal
+        // (every rank agrees on it), never after the last step.
+        if (out && n + 1 < n_steps)
+          {
+            const int  signal   = agreed_interrupt_signal(comm);
+            const bool periodic = checkpoint_every && (n + 1) % checkpoint_every == 0;
+            if (periodic || (signal && s.checkpoint_at_signal))
+              {
+                Timer w;
+                write_checkpoint(out->directory(), out->parameter_hash(),
+                                 checkpoint_state(n + 1, receivers.get(), snapshots.get(),
+                                                  reference_energy, body_work, summary),
+                                 comm);
+                if (verbose)
+                  std::cout << "wave: checkpoint of step " << n + 1 << " (t = " << t + dt
+                            << " s) written to " << checkpoint_index(out->directory()) << " in "
+                            << w.wall_time() << " s" << std::endl;
+              }
+            if (signal)
+              {
+                std::ostringstream os;
+                os << "interrupted by signal " << signal
+                   << (signal == 15 ? " (SIGTERM)" : signal == 2 ? " (SIGINT)" : "")
+                   << ": the wave stage stopped after step " << n + 1 << " of " << n_steps
+                   << " (t = " << t + dt << " s); "
+                   << (s.checkpoint_at_signal
+                         ? "checkpoint written to " + checkpoint_index(out->directory()) +
+                             ": rerun the same command to continue"
+                         : std::string("no checkpoint written at the signal (Wave/Checkpoint/"
+                                       "At signal = false): a rerun continues from the last "
+                                       "periodic checkpoint, if any"));
+                throw Interrupted(os.str());
+              }
+          }
       }
     timer.stop();
     summary.steps     = n_steps;
     summary.wall_time = timer.wall_time();
+    // (the steps of this run: a resumed run did fewer)
     summary.dof_updates_per_second =
-      double(n_steps) * dof_handler.n_dofs() / std::max(summary.wall_time, 1e-30);
+      double(n_steps - start) * dof_handler.n_dofs() / std::max(summary.wall_time, 1e-30);
     summary.impulse = impulse;
     if (projectile)
       {
@@ -792,8 +859,105 @@ namespace cocoa::wave
 
     if (out && snapshots && n_steps % snapshot_every == 0)
       snapshots->write(n_steps * dt, u, v);
+    polling.reset();
     write_results(out, receivers.get(), summary, energy_csv);
+    if (out)
+      remove_checkpoint(out->directory(), comm);
     return summary;
+  }
+
+  CheckpointState
+  WaveSolver::Impl::checkpoint_state(unsigned long steps, const ReceiverSet *receivers,
+                                     const SnapshotWriter *snapshots, double reference_energy,
+                                     double body_work, const RunSummary &summary) const
+  {
+    CheckpointState st;
+    st.step   = steps;
+    st.n_dofs = double(dof_handler.n_dofs());
+    st.u.assign(u.begin(), u.begin() + u.locally_owned_size());
+    st.v.assign(v.begin(), v.begin() + v.locally_owned_size());
+    st.inelastic   = op->save_state();
+    st.receivers   = receivers ? receivers->save_state() : std::vector<double>();
+    st.energy_rows = energy_rows;
+    st.scalars     = {projectile ? projectile->position() : 0.0,
+                      projectile ? projectile->velocity() : 0.0,
+                      source_work,
+                      body_work,
+                      impulse[0],
+                      impulse[1],
+                      impulse[2],
+                      reference_energy,
+                      energy_at_start,
+                      summary.max_balance_error,
+                      summary.max_yielded_fraction,
+                      summary.max_source_work};
+    if (snapshots)
+      for (const auto &r : snapshots->written())
+        st.snapshot_times.push_back(r.first);
+    return st;
+  }
+
+  unsigned long
+  WaveSolver::Impl::resume(OutputDirectory &out, ReceiverSet *receivers,
+                           SnapshotWriter *snapshots, CsvWriter &energy_csv,
+                           double &reference_energy, double &body_work, RunSummary &summary)
+  {
+    CheckpointState st;
+    std::string     why;
+    if (!read_checkpoint(out.directory(), out.parameter_hash(), st, why, comm))
+      {
+        if (verbose && why.find("ranks") != std::string::npos)
+          std::cout << "wave: not resuming: " << why << "; starting from t = 0" << std::endl;
+        return 0;
+      }
+    // Every rank checks its part before any takes it (the same partition).
+    std::string problem;
+    const std::size_t n_energy = energy_columns().size();
+    if (st.n_dofs != double(dof_handler.n_dofs()) || st.u.size() != u.locally_owned_size() ||
+        st.v.size() != v.locally_owned_size())
+      problem = "its displacement does not fit this mesh on this rank";
+    else if (st.scalars.size() != 12 || st.energy_rows.size() % n_energy != 0)
+      problem = "its solver sums are malformed";
+    else
+      try
+        {
+          op->load_state(st.inelastic);
+          if (receivers)
+            receivers->load_state(st.receivers);
+        }
+      catch (const std::exception &e)
+        {
+          problem = e.what();
+        }
+    const int bad = Utilities::MPI::max(int(!problem.empty()), comm);
+    if (bad)
+      throw InputError("The wave checkpoint " + checkpoint_index(out.directory()) +
+                       " does not fit this run" +
+                       (problem.empty() ? std::string(" on another rank") : ": " + problem) +
+                       ". Remove it and the wave_checkpoint.step*.h5 files next to it to "
+                       "start the wave stage from the beginning.");
+    std::copy(st.u.begin(), st.u.end(), u.begin());
+    std::copy(st.v.begin(), st.v.end(), v.begin());
+    if (projectile)
+      projectile->set_state(st.scalars[0], st.scalars[1]);
+    source_work                  = st.scalars[2];
+    body_work                    = st.scalars[3];
+    impulse                      = {{st.scalars[4], st.scalars[5], st.scalars[6]}};
+    reference_energy             = st.scalars[7];
+    energy_at_start              = st.scalars[8];
+    summary.max_balance_error    = st.scalars[9];
+    summary.max_yielded_fraction = st.scalars[10];
+    summary.max_source_work      = st.scalars[11];
+    energy_rows                  = st.energy_rows;
+    for (std::size_t k = 0; k < energy_rows.size(); k += n_energy)
+      energy_csv.row(std::vector<double>(energy_rows.begin() + k,
+                                         energy_rows.begin() + k + n_energy));
+    if (snapshots)
+      snapshots->resume_after(st.snapshot_times);
+    if (verbose)
+      std::cout << "wave: resuming from " << checkpoint_index(out.directory()) << " at step "
+                << st.step << " (t = " << st.step * dt << " s)" << std::endl;
+    return st.step;
   }
 
   void

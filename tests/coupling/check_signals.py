@@ -14,8 +14,10 @@ run (the coupling.pipeline fixture) with longer DEM boxes:
 - SIGTERM to mpirun only, At signal = true (the default): mpirun passes it
   on (and exits with 1), the box writes its checkpoint at the signal and the
   resumed box continues from it;
-- SIGTERM during the wave stage (no checkpoint): exit code 143 at once,
-  interrupted.json names the wave stage, no temporary file."""
+- SIGTERM during the wave's stepping: exit code 143, interrupted.json names
+  the wave stage, no temporary file, the wave's checkpoint written; the same
+  command resumes it and its results equal an uninterrupted run's bit for
+  bit."""
 import glob
 import json
 import os
@@ -195,17 +197,33 @@ if m:
     with open(os.path.join(os.path.dirname(m.group(1)), "dem.log")) as f:
         expect("the interrupted box continued from its checkpoint", "dem: resuming from" in f.read())
 
-# SIGTERM during the wave (no checkpoint): the process ends at once. (A
-# longer record than the tiny one, whose stepping takes 0.03 s.)
+# SIGTERM during the wave's stepping: the wave writes its checkpoint at the
+# signal, and the same command resumes from it, bit for bit. (A longer
+# record than the tiny one, whose stepping takes 0.05 s.)
+WAVE = ["--only", "wave", "--set", "Wave/Time stepping/End time=120"]
+wave_ref = copy("wave_reference")
+rc, log = run(wave_ref, *WAVE)
+expect("the wave reference completes", rc == 0, log)
 out = copy("wave")
-rc, log = interrupt(out, r"wave: step 1/", "--from", "wave", "--set", "Wave/Time stepping/End time=120",
-                    delay=0.2)
+rc, log = interrupt(out, r"wave: step 1/", *WAVE, delay=0.5)
 expect("SIGTERM in the wave stage: exit code 143", rc == 143, log)
 expect("interrupted.json names the wave stage",
        os.path.exists(os.path.join(out, "interrupted.json")) and
        json.load(open(os.path.join(out, "interrupted.json"))).get("stage") == "wave")
 expect("no temporary file left (wave)", temporaries(out) == [], str(temporaries(out)))
 expect("the wave stage is not complete", status(os.path.join(out, "wave", "wave.run.json")) == "running")
+expect("the wave's checkpoint is written", "checkpoint written to" in log and
+       os.path.exists(os.path.join(out, "wave", "wave_checkpoint.h5")), log)
+rc, log = run(out, *WAVE)
+expect("the same command resumes the wave", rc == 0 and "wave: resuming from" in log, log)
+for name in ["surface_history.h5", "cross_section.h5"]:
+    expect(f"resumed wave: {name} equals the uninterrupted one's",
+           same_h5(os.path.join(out, "wave", name), os.path.join(wave_ref, "wave", name)))
+for name in ["energy.csv", "surface_summary.csv", "theta_bins.csv"]:
+    expect(f"resumed wave: {name} equals the uninterrupted one's",
+           open(os.path.join(out, "wave", name)).read() ==
+           open(os.path.join(wave_ref, "wave", name)).read())
+expect("resumed wave: no checkpoint left", not glob.glob(os.path.join(out, "wave", "wave_checkpoint*")))
 
 if failures:
     sys.exit("FAIL: " + "; ".join(failures))

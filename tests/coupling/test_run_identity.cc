@@ -52,3 +52,18 @@ TEST(RunIdentity, PhysicsAndInputsCount)
   EXPECT_NE(identity("subsection Wave\n  set Threads = 1\nend\n", "r"),
             identity("subsection Wave\n  set Threads = 2\nend\n", "r"));
 }
+
+TEST(RunIdentity, WaveCheckpointsDoNotCount)
+{
+  // When the wave checkpoints leaves its results bit for bit as they are
+  // (wave.checkpoint), so a resubmission with another interval reuses them.
+  auto wave = [](const std::string &interval, const std::string &at_signal, double end) {
+    return identity("subsection Wave\n  subsection Checkpoint\n    set At signal = " +
+                      at_signal + "\n    set Interval = " + interval +
+                      "\n  end\n  subsection Time stepping\n    set End time = " +
+                      std::to_string(end) + "\n  end\nend\n",
+                    "r");
+  };
+  EXPECT_EQ(wave("0", "true", 3), wave("0.5", "false", 3));
+  EXPECT_NE(wave("0", "true", 3), wave("0", "true", 4)); // the end time is physics
+}

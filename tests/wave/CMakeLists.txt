@@ -22,6 +22,12 @@ cocoa_wave_test(impulse test_impulse.cc 2)
 cocoa_script_test(NAME wave.ranks NP 2
   COMMAND ${COCOA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_ranks.py)
 
+# The checkpoint: SIGTERM and kill -9 of a 2-rank elastoplastic run, resumed
+# bit for bit; a damaged checkpoint named; another rank count said.
+cocoa_script_test(NAME wave.checkpoint NP 2
+  COMMAND ${COCOA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_checkpoint.py)
+set_tests_properties(wave.checkpoint PROPERTIES TIMEOUT 300)
+
 # A .prm + expected output test (regression guard at a stated tolerance:
 # the per-theta-bin metrics to 1e-7 relative).
 cocoa_prm_test(NAME wave.small EXE cocoa-wave PRM ${CMAKE_CURRENT_SOURCE_DIR}/prm/small.prm

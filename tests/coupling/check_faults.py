@@ -4,9 +4,11 @@ the tiny pipeline's complete run (the coupling.pipeline fixture):
 
 1. kill -9 of every process at a random moment (seeds 1..N) of a run with
    longer DEM boxes and periodic checkpoints, then the same command:
-   every box's launches.h5 and quantiles.csv, ejecta.h5, states.h5 and
-   summary.json equal those of the uninterrupted run (datasets and numbers,
-   not attributes or wall times);
+   every box's launches.h5 and quantiles.csv, ejecta.h5, states.h5,
+   heights.csv, lightcurve.csv and summary.json equal those of the
+   uninterrupted run bit for bit (HDF5 datasets byte for byte, not
+   attributes; CSV text; summary.json without its provenance:
+   tests/coupling/pipeline_harness.py);
 2. every exchange file a stage recorded, truncated at a random offset and
    with 200 bytes flipped at a random offset: the stage that reads it stops
    with exit code 2 and a message naming the file (never a crash: no exit
@@ -26,84 +28,34 @@ import subprocess
 import sys
 import time
 
-import h5py
-import numpy as np
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import pipeline_harness as h  # noqa: E402
 
-BIN = os.environ["COCOA_BIN"]
-SRC = os.environ["COCOA_SOURCE"]
-MPI = os.environ.get("COCOA_MPIEXEC") or "mpirun"
-FIXTURE = os.path.abspath("output/tiny_pipeline")
-PRM = os.path.join(SRC, "tests/coupling/prm/tiny_pipeline.prm")
 SEEDS = int(os.environ.get("COCOA_FAULT_SEEDS", "10"))
 ARGS = ["--set", "Coupling/DEM/Flight time=2", "--set", "DEM/Checkpoint/Interval=0.05",
         "--set", "DEM/Checkpoint/At signal=false", "--set", "Pipeline/Make figures=false"]
-failures = []
+checks = h.Checks()
+expect = checks.expect
 
 
 def command(out, *extra):
-    return [MPI, "-np", "2", os.path.join(BIN, "cocoa"), PRM, "--set", "Output directory=" + out,
-            *ARGS, *extra]
-
-
-def expect(what, ok, detail=""):
-    print(("ok  " if ok else "FAIL") + f" {what}" + ("" if ok or not detail else f"\n{detail[-3000:]}"))
-    if not ok:
-        failures.append(what)
+    return h.command(out, ARGS, *extra)
 
 
 def copy(name):
-    out = os.path.abspath(f"output/faults_{name}")
-    shutil.rmtree(out, ignore_errors=True)
-    shutil.copytree(FIXTURE, out)
-    return out
+    return h.copy("faults", name)
 
 
 def run(out, *extra, **kw):
-    p = subprocess.run(command(out, *extra), stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                       text=True, **kw)
-    return p.returncode, p.stdout
-
-
-def datasets(path):
-    out = {}
-    with h5py.File(path, "r") as f:
-        f.visititems(lambda n, o: out.__setitem__(n, o[()]) if isinstance(o, h5py.Dataset) else None)
-    return out
-
-
-def same_h5(a, b):
-    da, db = datasets(a), datasets(b)
-    return da.keys() == db.keys() and all(np.array_equal(da[k], db[k], equal_nan=True) for k in da)
-
-
-def same_text(a, b):
-    with open(a) as f1, open(b) as f2:
-        return f1.read() == f2.read()
+    return h.run(command(out, *extra), **kw)
 
 
 def differences(out, ref):
-    bad = []
-    for d in sorted(glob.glob(os.path.join(ref, "dem", "theta_*"))):
-        b = os.path.basename(d)
-        if not same_h5(os.path.join(out, "dem", b, "launches.h5"), os.path.join(d, "launches.h5")):
-            bad.append(f"dem/{b}/launches.h5")
-        if not same_text(os.path.join(out, "dem", b, "quantiles.csv"), os.path.join(d, "quantiles.csv")):
-            bad.append(f"dem/{b}/quantiles.csv")
-    for f in ("ejecta/ejecta.h5", "dispersion/states.h5"):
-        if not same_h5(os.path.join(out, f), os.path.join(ref, f)):
-            bad.append(f)
-    for f in ("dispersion/heights.csv", "photometry/lightcurve.csv"):
-        if not same_text(os.path.join(out, f), os.path.join(ref, f)):
-            bad.append(f)
-    with open(os.path.join(out, "report", "summary.json")) as f1, \
-         open(os.path.join(ref, "report", "summary.json")) as f2:
-        if json.load(f1) != json.load(f2):
-            bad.append("report/summary.json")
-    return bad
+    return h.differences(out, ref, h5=["ejecta/ejecta.h5", "dispersion/states.h5"],
+                         text=["dispersion/heights.csv", "photometry/lightcurve.csv"])
 
 
-if not os.path.exists(os.path.join(FIXTURE, "report", "summary.json")):
-    sys.exit(f"FAIL: no complete tiny pipeline run in {FIXTURE} (run coupling.pipeline first)")
+h.require_fixture()
 
 # 1. kill -9 at random moments, then resume.
 ref = copy("reference")
@@ -187,6 +139,4 @@ expect("full disk: no states.h5 and no temporary", "states.h5" not in left and
 with open(os.path.join(out, "dispersion", "dispersion.run.json")) as f:
     expect("full disk: the stage is not complete", json.load(f)["status"] == "running")
 
-if failures:
-    sys.exit(f"FAIL ({len(failures)}): " + "; ".join(failures))
-print("all fault checks passed")
+checks.finish("all fault checks passed")

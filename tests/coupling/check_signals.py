@@ -28,43 +28,28 @@ import subprocess
 import sys
 import time
 
-import h5py
-import numpy as np
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import pipeline_harness as h  # noqa: E402
+from pipeline_harness import same_h5, same_text, status, temporaries  # noqa: E402
 
-BIN = os.environ["COCOA_BIN"]
-SRC = os.environ["COCOA_SOURCE"]
-MPI = os.environ.get("COCOA_MPIEXEC") or "mpirun"
-FIXTURE = os.path.abspath("output/tiny_pipeline")
-PRM = os.path.join(SRC, "tests/coupling/prm/tiny_pipeline.prm")
 # Boxes of a few seconds each (the tiny ones end in a blink), periodic
 # checkpoints; no figures (not what is tested here).
 ARGS = ["--set", "Coupling/DEM/Flight time=3", "--set", "DEM/Checkpoint/Interval=0.05",
         "--set", "Pipeline/Make figures=false"]
-failures = []
+checks = h.Checks()
+expect = checks.expect
 
 
 def command(out, *extra):
-    return [MPI, "-np", "2", os.path.join(BIN, "cocoa"), PRM, "--set", "Output directory=" + out,
-            *ARGS, *extra]
-
-
-def expect(what, ok, detail=""):
-    print(("ok  " if ok else "FAIL") + f" {what}" + ("" if ok or not detail else f"\n{detail}"))
-    if not ok:
-        failures.append(what)
+    return h.command(out, ARGS, *extra)
 
 
 def copy(name):
-    out = os.path.abspath(f"output/signals_{name}")
-    shutil.rmtree(out, ignore_errors=True)
-    shutil.copytree(FIXTURE, out)
-    return out
+    return h.copy("signals", name)
 
 
 def run(out, *extra):
-    p = subprocess.run(command(out, *extra), stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                       text=True)
-    return p.returncode, p.stdout
+    return h.run(command(out, *extra))
 
 
 def interrupt(out, when, *extra, delay=1.0, to="ranks", stepping=False):
@@ -88,66 +73,20 @@ def interrupt(out, when, *extra, delay=1.0, to="ranks", stepping=False):
             if to == "mpirun":
                 p.send_signal(signal.SIGTERM)
             else:
-                ranks = subprocess.run(["pgrep", "-P", str(p.pid)], stdout=subprocess.PIPE,
-                                       text=True).stdout.split()
-                for r in ranks:
-                    os.kill(int(r), signal.SIGTERM)
+                for r in h.ranks(p):
+                    os.kill(r, signal.SIGTERM)
             break
     rest, _ = p.communicate(timeout=120)
     return p.returncode, "".join(log) + rest
 
 
-def datasets(path):
-    out = {}
-    with h5py.File(path, "r") as f:
-        f.visititems(lambda n, o: out.__setitem__(n, o[()]) if isinstance(o, h5py.Dataset) else None)
-    return out
-
-
-def same_h5(a, b):
-    da, db = datasets(a), datasets(b)
-    return da.keys() == db.keys() and all(np.array_equal(da[k], db[k], equal_nan=True) for k in da)
-
-
-def temporaries(out):
-    return glob.glob(os.path.join(out, "**", "*.tmp-*"), recursive=True)
-
-
-def status(manifest):
-    with open(manifest) as f:
-        return json.load(f)["status"]
-
-
 def compare(out, ref, what):
-    boxes = sorted(os.path.basename(d) for d in glob.glob(os.path.join(ref, "dem", "theta_*")))
-    expect(f"{what}: the same boxes", boxes == sorted(
-        os.path.basename(d) for d in glob.glob(os.path.join(out, "dem", "theta_*"))))
-    for b in boxes:
-        ok = same_h5(os.path.join(out, "dem", b, "launches.h5"), os.path.join(ref, "dem", b, "launches.h5"))
-        with open(os.path.join(out, "dem", b, "quantiles.csv")) as f1, \
-             open(os.path.join(ref, "dem", b, "quantiles.csv")) as f2:
-            ok = ok and f1.read() == f2.read()
-        expect(f"{what}: {b} launches.h5 and quantiles.csv equal the reference's", ok)
-    expect(f"{what}: ejecta.h5 equals the reference's",
-           same_h5(os.path.join(out, "ejecta", "ejecta.h5"), os.path.join(ref, "ejecta", "ejecta.h5")))
-    a, b = summary(out), summary(ref)
-    expect(f"{what}: summary.json equals the reference's (without its provenance)", a == b,
-           "\n".join(f"  {k}: {a.get(k)} vs {b.get(k)}" for k in sorted(set(a) | set(b))
-                     if a.get(k) != b.get(k)))
+    bad = h.differences(out, ref, h5=["ejecta/ejecta.h5"])
+    expect(f"{what}: every box's launches.h5 and quantiles.csv, ejecta.h5 and summary.json "
+           "(without its provenance) equal the reference's", bad == [], "differ: " + "; ".join(bad))
 
 
-def summary(out):
-    """report/summary.json without its provenance (version, revision, the
-    parameters' hash, which covers the output folder, and the UTC time: they
-    differ between any two runs in two folders; doc/exchange.md)."""
-    with open(os.path.join(out, "report", "summary.json")) as f:
-        s = json.load(f)
-    s.pop("provenance", None)
-    return s
-
-
-if not os.path.exists(os.path.join(FIXTURE, "report", "summary.json")):
-    sys.exit(f"FAIL: no complete tiny pipeline run in {FIXTURE} (run coupling.pipeline first)")
+h.require_fixture()
 
 ref = copy("reference")
 t0 = time.time()
@@ -221,10 +160,7 @@ for name in ["surface_history.h5", "cross_section.h5"]:
            same_h5(os.path.join(out, "wave", name), os.path.join(wave_ref, "wave", name)))
 for name in ["energy.csv", "surface_summary.csv", "theta_bins.csv"]:
     expect(f"resumed wave: {name} equals the uninterrupted one's",
-           open(os.path.join(out, "wave", name)).read() ==
-           open(os.path.join(wave_ref, "wave", name)).read())
+           same_text(os.path.join(out, "wave", name), os.path.join(wave_ref, "wave", name)))
 expect("resumed wave: no checkpoint left", not glob.glob(os.path.join(out, "wave", "wave_checkpoint*")))
 
-if failures:
-    sys.exit("FAIL: " + "; ".join(failures))
-print("all signal checks passed")
+checks.finish("all signal checks passed")

@@ -12,11 +12,11 @@
 #include "wave/newmark_integrator.h"
 #include "wave/prestress.h"
 #include "wave/projectile_contact.h"
-#include "wave/receiver_metrics.h"
 #include "wave/receiver_set.h"
 #include "wave/snapshot_writer.h"
 #include "wave/source_load.h"
 #include "wave/source_time_function.h"
+#include "wave/tridiagonal_eigenvalue.h"
 
 #include <deal.II/base/function.h>
 #include <deal.II/base/quadrature_lib.h>

@@ -3,7 +3,6 @@
 #include "common/constants.h"
 #include "common/error.h"
 
-#include <algorithm>
 #include <cmath>
 
 namespace cocoa::coupling
@@ -33,17 +32,26 @@ namespace cocoa::coupling
   }
 
   double
+  cap_area_fraction(double lo_deg, double hi_deg, double cap_deg)
+  {
+    if (!(hi_deg > lo_deg) || lo_deg < 0 || hi_deg > 180 || !(cap_deg >= 0))
+      throw InputError("cap_area_fraction: need 0 <= lo < hi <= 180 deg and a non-negative "
+                       "cap.");
+    if (cap_deg <= lo_deg)
+      return 0;
+    if (cap_deg >= hi_deg)
+      return 1;
+    // Areas of spherical bands are proportional to the differences of cos.
+    const double lo = lo_deg * constants::deg, hi = hi_deg * constants::deg;
+    return (std::cos(lo) - std::cos(cap_deg * constants::deg)) / (std::cos(lo) - std::cos(hi));
+  }
+
+  double
   crater_area_fraction(double lo_deg, double hi_deg, double crater_radius, double body_radius)
   {
-    if (!(hi_deg > lo_deg) || lo_deg < 0 || hi_deg > 180 || !(body_radius > 0) || crater_radius < 0)
-      throw InputError("crater_area_fraction: need 0 <= lo < hi <= 180 deg, a positive body "
-                       "radius and a non-negative crater radius.");
-    const double a  = std::min(crater_radius / body_radius, M_PI);
-    const double lo = lo_deg * constants::deg, hi = hi_deg * constants::deg;
-    if (a <= lo)
-      return 0;
-    // Areas of spherical bands are proportional to the differences of cos.
-    return std::clamp((std::cos(lo) - std::cos(std::min(a, hi))) / (std::cos(lo) - std::cos(hi)),
-                      0.0, 1.0);
+    if (!(body_radius > 0) || crater_radius < 0)
+      throw InputError("crater_area_fraction: need a positive body radius and a non-negative "
+                       "crater radius.");
+    return cap_area_fraction(lo_deg, hi_deg, crater_radius / body_radius / constants::deg);
   }
 } // namespace cocoa::coupling

@@ -19,9 +19,13 @@ namespace cocoa::coupling
   crater_radius(const Parameters &p);
 
   /// Fraction [0, 1] of the area of the band lo_deg <= theta <= hi_deg
-  /// (angles from the impact point on a sphere of @p body_radius) that lies
-  /// within the crater's cap, of angular radius crater_radius / body_radius
-  /// (the crater's radius measured along the surface).
+  /// (angles from the impact point on a sphere) that lies within the cap
+  /// theta < cap_deg (InputError unless 0 <= lo < hi <= 180 and cap >= 0).
+  double
+  cap_area_fraction(double lo_deg, double hi_deg, double cap_deg);
+
+  /// cap_area_fraction of the crater's cap, of angular radius crater_radius
+  /// / body_radius (the crater's radius measured along the surface).
   double
   crater_area_fraction(double lo_deg, double hi_deg, double crater_radius, double body_radius);
 } // namespace cocoa::coupling

@@ -39,12 +39,7 @@ namespace cocoa::coupling
     double
     impacted_share(double lo_deg, double hi_deg)
     {
-      const double d = M_PI / 180;
-      if (hi_deg <= 90)
-        return 1;
-      if (lo_deg >= 90)
-        return 0;
-      return std::cos(lo_deg * d) / (std::cos(lo_deg * d) - std::cos(hi_deg * d));
+      return cap_area_fraction(lo_deg, hi_deg, 90);
     }
 
     void

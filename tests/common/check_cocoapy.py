@@ -2,8 +2,9 @@
 """tools/cocoapy, the readers every tools/ script uses: the .prm reader
 against entries of prm/dimorphos_dart.prm, the CSV reader's numbers, text
 and errors, the FITS reader (astropy) on an image with a known pixel
-pattern, errors that name the file and the line, and write_json (strict
-JSON with the provenance of the cocoa file a result derives from)."""
+pattern, errors that name the file and the line, write_json (strict
+JSON with the provenance of the cocoa file a result derives from) and
+h5_bytes (bit-for-bit HDF5 equality)."""
 import os
 import sys
 import tempfile
@@ -100,6 +101,19 @@ check(cocoapy.provenance()["cocoa_version"] == "unknown", "provenance: 'unknown'
 check(raises(lambda: cocoapy.write_json(out, {}, like=os.path.join(tmp, "none.json")), "none.json"),
       "write_json: a missing cocoa file is an error naming it")
 check(not os.path.exists(out + ".tmp"), "write_json: no temporary left behind")
+
+# h5_bytes: bit-for-bit equality, NaN included; one ulp or a dtype differs
+def h5_with(path, x, dtype="f8"):
+    with h5py.File(path, "w") as f:
+        f["g/x"] = np.array(x, dtype=dtype)
+    return cocoapy.h5_bytes(path)
+
+
+a = h5_with(os.path.join(tmp, "a.h5"), [1.0, np.nan])
+check(a == h5_with(os.path.join(tmp, "b.h5"), [1.0, np.nan]), "h5_bytes: equal files with NaN are equal")
+check(a != h5_with(os.path.join(tmp, "c.h5"), [np.nextafter(1.0, 2.0), np.nan]),
+      "h5_bytes: one ulp differs")
+check(a != h5_with(os.path.join(tmp, "d.h5"), [1.0, np.nan], "f4"), "h5_bytes: another dtype differs")
 
 if failures:
     sys.exit(f"{len(failures)} failure(s)")

@@ -18,13 +18,14 @@ import shutil
 import subprocess
 import sys
 
-import h5py
 
 BIN = os.environ["COCOA_BIN"]
 SRC = os.environ["COCOA_SOURCE"]
 MPI = os.environ.get("COCOA_MPIEXEC") or "mpirun"
 FIXTURE = os.path.abspath("output/tiny_pipeline")
 PRM = os.path.join(SRC, "tests/coupling/prm/tiny_pipeline.prm")
+sys.path.insert(0, os.path.join(SRC, "tools"))
+from cocoapy import h5_bytes  # noqa: E402
 
 
 class Checks:
@@ -78,17 +79,8 @@ def ranks(p):
                                            text=True).stdout.split()]
 
 
-def datasets(path):
-    """Every dataset of @p path as (type, shape, bytes)."""
-    out = {}
-    with h5py.File(path, "r") as f:
-        f.visititems(lambda n, o: out.__setitem__(n, (o.dtype.str, o.shape, o[()].tobytes()))
-                     if isinstance(o, h5py.Dataset) else None)
-    return out
-
-
 def same_h5(a, b):
-    return os.path.exists(a) and os.path.exists(b) and datasets(a) == datasets(b)
+    return os.path.exists(a) and os.path.exists(b) and h5_bytes(a) == h5_bytes(b)
 
 
 def same_text(a, b):

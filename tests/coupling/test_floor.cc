@@ -238,5 +238,8 @@ TEST(CraterZone, AreaFractionOfBands)
     cap += crater_area_fraction(lo, lo + 5, r, R) * (std::cos(lo * d) - std::cos((lo + 5) * d));
   EXPECT_NEAR(cap, 1 - std::cos(a), 1e-14);
   EXPECT_DOUBLE_EQ(crater_area_fraction(0, 180, 0, R), 0.0);
+  // The impacted hemisphere's share of a band symmetric about the equator.
+  EXPECT_NEAR(cap_area_fraction(85, 95, 90), 0.5, 1e-14);
+  EXPECT_DOUBLE_EQ(cap_area_fraction(0, 180, 180), 1.0);
   EXPECT_THROW(crater_area_fraction(10, 5, r, R), InputError);
 }

@@ -19,7 +19,7 @@ from .errors import CocoaReadError
 from .tables import read_csv
 from .prm import read_prm
 from .fits import read_fits
-from .hdf5 import read_h5
+from .hdf5 import read_h5, h5_bytes
 from .results import Run, read_json
 from .jsonio import provenance, write_json
 

@@ -22,3 +22,11 @@ def read_h5(path, names=None):
             out[n] = f[n][()]
         attrs = {k: (v.decode() if isinstance(v, bytes) else v) for k, v in f.attrs.items()}
     return out, attrs
+
+
+def h5_bytes(path):
+    """{"group/dataset": (dtype, shape, raw bytes)} of every dataset of an
+    HDF5 file: two files with equal results are equal bit for bit (NaN
+    included, which numpy's equality is not)."""
+    data, _ = read_h5(path)
+    return {n: (a.dtype.str, a.shape, a.tobytes()) for n, a in data.items()}

@@ -138,13 +138,19 @@ if m:
 
 # SIGTERM during the wave's stepping: the wave writes its checkpoint at the
 # signal, and the same command resumes from it, bit for bit. (A longer
-# record than the tiny one, whose stepping takes 0.05 s.)
+# record than the tiny one, whose stepping takes 0.05 s.) The signal goes
+# at once after the first periodic checkpoint (step 40 of 4,762), not after
+# a wall-clock delay: a fast machine steps the whole record in 0.5 s, and a
+# delay of 0.5 s after the first step once let it finish before the signal.
+# The reference runs without periodic checkpoints (the interval is left out
+# of the run's identity and must not change a result).
 WAVE = ["--only", "wave", "--set", "Wave/Time stepping/End time=120"]
+PERIODIC = ["--set", "Wave/Checkpoint/Interval=1"]
 wave_ref = copy("wave_reference")
 rc, log = run(wave_ref, *WAVE)
 expect("the wave reference completes", rc == 0, log)
 out = copy("wave")
-rc, log = interrupt(out, r"wave: step 1/", *WAVE, delay=0.5)
+rc, log = interrupt(out, r"wave: checkpoint of step \d+ ", *WAVE, *PERIODIC, delay=0)
 expect("SIGTERM in the wave stage: exit code 143", rc == 143, log)
 expect("interrupted.json names the wave stage",
        os.path.exists(os.path.join(out, "interrupted.json")) and
@@ -153,7 +159,9 @@ expect("no temporary file left (wave)", temporaries(out) == [], str(temporaries(
 expect("the wave stage is not complete", status(os.path.join(out, "wave", "wave.run.json")) == "running")
 expect("the wave's checkpoint is written", "checkpoint written to" in log and
        os.path.exists(os.path.join(out, "wave", "wave_checkpoint.h5")), log)
-rc, log = run(out, *WAVE)
+expect("the signal came during the stepping (the message names the step)",
+       re.search(r"the wave stage stopped after step \d+ of 4762", log) is not None, log)
+rc, log = run(out, *WAVE, *PERIODIC)
 expect("the same command resumes the wave", rc == 0 and "wave: resuming from" in log, log)
 for name in ["surface_history.h5", "cross_section.h5"]:
     expect(f"resumed wave: {name} equals the uninterrupted one's",

@@ -1,5 +1,6 @@
 add_library(cocoa_wave STATIC
   attenuation.cc
+  cell_records.cc
   checkpoint.cc
   elastic_operator.cc
   mesh.cc

@@ -61,6 +61,54 @@ namespace cocoa::wave
     }
 
     using Checksum = std::array<char, 80>;
+
+    /// 2: cells keyed by cell id, receivers by id (any rank count reads
+    /// it); 1 (no attribute): rank-ordered arrays of the same partition.
+    constexpr int checkpoint_format = 2;
+
+    /// One rank file of step @p step, checked against its recorded checksum.
+    CheckpointState
+    read_rank_file(const std::string &dir, const std::string &path, const std::string &sum,
+                   unsigned long step, int rank, double n_dofs)
+    {
+      if (!fs::exists(path))
+        throw InputError("it is missing");
+      const std::string c = file_checksum(path);
+      if (c != sum)
+        throw InputError("its checksum " + c + " differs from the one recorded in " +
+                         checkpoint_index(dir) + ", " + sum +
+                         ": it was changed or damaged after it was written");
+      const H5Reader h5(path);
+      if ((unsigned long)h5.number_attribute("step") != step ||
+          int(h5.number_attribute("rank")) != rank)
+        throw InputError("it holds another step or rank than its name says");
+      CheckpointState s;
+      s.step   = step;
+      s.n_dofs = n_dofs;
+      try
+        {
+          s.dofs = CellRecords::from_doubles(h5.read("dof_keys", 1).data,
+                                             h5.read("dof_values", 1).data,
+                                             std::size_t(h5.number_attribute("dof_width")),
+                                             "its dof values");
+          s.inelastic = CellRecords::from_doubles(
+            h5.read("inelastic_keys", 1).data, h5.read("inelastic_values", 1).data,
+            std::size_t(h5.number_attribute("inelastic_width")), "its quadrature-point state");
+        }
+      catch (const std::runtime_error &e)
+        {
+          throw InputError(e.what());
+        }
+      s.inelastic_sums  = h5.read("inelastic_sums", 1).data;
+      s.inelastic_steps = (unsigned long)h5.number_attribute("inelastic_steps");
+      s.receivers       = h5.read("receivers", 1).data;
+      s.receiver_ids    = h5.read("receiver_ids", 1).data;
+      s.section_ids     = h5.read("section_ids", 1).data;
+      s.energy_rows     = h5.read("energy_rows", 1).data;
+      s.scalars         = h5.read("scalars", 1).data;
+      s.snapshot_times  = h5.read("snapshot_times", 1).data;
+      return s;
+    }
   } // namespace
 
   std::string
@@ -86,10 +134,17 @@ namespace cocoa::wave
           h5.attribute("step", double(s.step));
           h5.attribute("rank", double(rank));
           h5.attribute("n_ranks", double(size));
-          h5.write("u", s.u, "m");
-          h5.write("v", s.v, "m/s");
-          h5.write("inelastic", s.inelastic, "-");
+          h5.attribute("dof_width", double(s.dofs.width));
+          h5.write("dof_keys", s.dofs.keys_as_doubles(), "-");
+          h5.write("dof_values", s.dofs.values, "m, m/s");
+          h5.write("inelastic_sums", s.inelastic_sums, "J");
+          h5.attribute("inelastic_steps", double(s.inelastic_steps));
+          h5.attribute("inelastic_width", double(s.inelastic.width));
+          h5.write("inelastic_keys", s.inelastic.keys_as_doubles(), "-");
+          h5.write("inelastic_values", s.inelastic.values, "-");
           h5.write("receivers", s.receivers, "-");
+          h5.write("receiver_ids", s.receiver_ids, "-");
+          h5.write("section_ids", s.section_ids, "-");
           h5.write("energy_rows", s.energy_rows, "-");
           h5.write("scalars", s.scalars, "-");
           h5.write("snapshot_times", s.snapshot_times, "s");
@@ -117,6 +172,7 @@ namespace cocoa::wave
             h5.attribute("step", double(s.step));
             h5.attribute("n_ranks", double(size));
             h5.attribute("n_dofs", s.n_dofs);
+            h5.attribute("format", double(checkpoint_format));
             for (int r = 0; r < size; ++r)
               h5.attribute("sha256_rank" + std::to_string(r), std::string(sums[r].data()));
             h5.close();
@@ -141,28 +197,36 @@ namespace cocoa::wave
   }
 
   bool
-  read_checkpoint(const std::string &dir, const std::string &run_hash, CheckpointState &s,
-                  std::string &why, MPI_Comm comm)
+  read_checkpoint(const std::string &dir, const std::string &run_hash,
+                  std::vector<CheckpointState> &parts, bool &same_partition, std::string &why,
+                  MPI_Comm comm)
   {
     const int rank = rank_of(comm), size = size_of(comm);
-    // Rank 0 reads the index: 0 none, 1 this run's, 2 this run's on other ranks.
+    // Rank 0 reads the index: status 0 none, 1 this run's.
     double      head[4] = {0, 0, 0, 0}; // status, step, n_ranks, n_dofs
     std::string error;
-    std::vector<Checksum> sums(size);
+    std::vector<Checksum> sums;
     if (rank == 0 && fs::exists(checkpoint_index(dir)))
       try
         {
           const H5Reader h5(checkpoint_index(dir));
           if (h5.has_attribute("run_hash") && h5.string_attribute("run_hash") == run_hash)
             {
+              if (!h5.has_attribute("format") ||
+                  int(h5.number_attribute("format")) != checkpoint_format)
+                throw InputError("it was written by another version of cocoa (checkpoint "
+                                 "format " +
+                                 std::string(h5.has_attribute("format") ? "other" : "1") +
+                                 ", this one reads " + std::to_string(checkpoint_format) +
+                                 ").");
+              head[0] = 1;
               head[1] = h5.number_attribute("step");
               head[2] = h5.number_attribute("n_ranks");
               head[3] = h5.number_attribute("n_dofs");
-              head[0] = int(head[2]) == size ? 1 : 2;
-              if (head[0] == 1)
-                for (int r = 0; r < size; ++r)
-                  std::snprintf(sums[r].data(), sums[r].size(), "%s",
-                                h5.string_attribute("sha256_rank" + std::to_string(r)).c_str());
+              sums.resize(std::size_t(head[2]));
+              for (std::size_t r = 0; r < sums.size(); ++r)
+                std::snprintf(sums[r].data(), sums[r].size(), "%s",
+                              h5.string_attribute("sha256_rank" + std::to_string(r)).c_str());
             }
         }
       catch (const std::exception &e)
@@ -179,49 +243,39 @@ namespace cocoa::wave
         why = "no checkpoint of this run in " + dir;
         return false;
       }
-    if (head[0] == 2)
-      {
-        why = "the checkpoint in " + dir + " (step " + std::to_string((unsigned long)head[1]) +
-              ") was written on " + std::to_string(int(head[2])) + " ranks and this run has " +
-              std::to_string(size) + "; a restart needs the same number of ranks";
-        return false;
-      }
+    const int n_old = int(head[2]);
+    sums.resize(n_old);
     MPI_Bcast(sums.data(), int(sums.size() * sizeof(Checksum)), MPI_CHAR, 0, comm);
     const unsigned long step = (unsigned long)head[1];
-    const std::string   mine = rank_file(dir, step, rank);
-    try
+    same_partition           = n_old == size;
+    std::vector<int> wanted;
+    if (same_partition)
+      wanted = {rank};
+    else
+      for (int r = 0; r < n_old; ++r)
+        wanted.push_back(r);
+    parts.clear();
+    for (const int r : wanted)
       {
-        if (!fs::exists(mine))
-          throw InputError("it is missing");
-        const std::string c = file_checksum(mine);
-        if (c != sums[rank].data())
-          throw InputError("its checksum " + c + " differs from the one recorded in " +
-                           checkpoint_index(dir) + ", " + sums[rank].data() +
-                           ": it was changed or damaged after it was written");
-        const H5Reader h5(mine);
-        if ((unsigned long)h5.number_attribute("step") != step ||
-            int(h5.number_attribute("rank")) != rank)
-          throw InputError("it holds another step or rank than its name says");
-        s.step           = step;
-        s.n_dofs         = head[3];
-        s.u              = h5.read("u", 1).data;
-        s.v              = h5.read("v", 1).data;
-        s.inelastic      = h5.read("inelastic", 1).data;
-        s.receivers      = h5.read("receivers", 1).data;
-        s.energy_rows    = h5.read("energy_rows", 1).data;
-        s.scalars        = h5.read("scalars", 1).data;
-        s.snapshot_times = h5.read("snapshot_times", 1).data;
-      }
-    catch (const std::exception &e)
-      {
-        error = "The wave checkpoint file '" + mine + "' (rank " + std::to_string(rank) +
-                " of step " + std::to_string(step) + ") cannot be used: " + e.what() +
-                ". Remove " + checkpoint_index(dir) +
-                " and the wave_checkpoint.step*.h5 files to start the wave stage from the "
-                "beginning.";
+        const std::string path = rank_file(dir, step, r);
+        try
+          {
+            if (error.empty())
+              parts.push_back(read_rank_file(dir, path, sums[r].data(), step, r, head[3]));
+          }
+        catch (const std::exception &e)
+          {
+            error = "The wave checkpoint file '" + path + "' (rank " + std::to_string(r) +
+                    " of " + std::to_string(n_old) + ", step " + std::to_string(step) +
+                    ") cannot be used: " + e.what() + ". Remove " + checkpoint_index(dir) +
+                    " and the wave_checkpoint.step*.h5 files to start the wave stage from "
+                    "the beginning.";
+          }
       }
     throw_collective(error, comm);
-    why = "";
+    why = same_partition ? "" :
+                           "the checkpoint was written on " + std::to_string(n_old) +
+                             " ranks and this run has " + std::to_string(size);
     return true;
   }
 

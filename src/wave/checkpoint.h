@@ -1,11 +1,14 @@
 // The wave stage's checkpoint: the state after a whole step, written by
-// every rank to its own HDF5 file (its owned dofs and quadrature points)
+// every rank to its own HDF5 file (its cells' dof values and quadrature-point
+// state, keyed by cell id; its receivers' histories, keyed by receiver id)
 // and committed by a small index file rank 0 writes last, which records the
 // run's identity, the step, the rank count and each rank file's SHA-256.
 // A kill at any moment leaves the previous checkpoint whole: a new
 // checkpoint's rank files carry its step in their names, and the older ones
 // are removed only after the new index is in place.
 #pragma once
+
+#include "wave/cell_records.h"
 
 #include <mpi.h>
 
@@ -14,16 +17,21 @@
 
 namespace cocoa::wave
 {
-  /// What one rank saves (all in this rank's layout).
+  /// What one rank saves. What lives on cells is keyed by cell id and the
+  /// receivers by their global ids, so that a run on another number of
+  /// ranks (another partition) finds its own part in every rank's file.
   struct CheckpointState
   {
-    unsigned long       step = 0;     ///< steps done
-    double              n_dofs = 0;   ///< of the whole mesh (a check)
-    std::vector<double> u, v;         ///< locally owned entries
-    std::vector<double> inelastic;    ///< ElasticOperator::save_state()
-    std::vector<double> receivers;    ///< ReceiverSet::save_state()
-    std::vector<double> energy_rows;  ///< energy.csv so far, row-major
-    std::vector<double> scalars;      ///< the solver's sums and extremes
+    unsigned long       step   = 0; ///< steps done
+    double              n_dofs = 0; ///< of the whole mesh (a check)
+    CellRecords         dofs;       ///< per owned cell: u, then v, at its dofs
+    std::vector<double> inelastic_sums;      ///< ElasticOperator::save_state()
+    unsigned long       inelastic_steps = 0; ///< ... its steps
+    CellRecords         inelastic;           ///< ... its cells' state
+    std::vector<double> receivers;           ///< ReceiverSet::save_state()
+    std::vector<double> receiver_ids, section_ids; ///< ReceiverSet::local_ids()
+    std::vector<double> energy_rows;   ///< energy.csv so far, row-major
+    std::vector<double> scalars;       ///< the solver's sums and extremes
     std::vector<double> snapshot_times;
   };
 
@@ -33,14 +41,18 @@ namespace cocoa::wave
   write_checkpoint(const std::string &directory, const std::string &run_hash,
                    const CheckpointState &state, MPI_Comm comm);
 
-  /// Read this rank's part of the checkpoint in @p directory (collective).
-  /// Returns false, with the reason in @p why, when there is none of this
-  /// run (@p run_hash), or it was written on another number of ranks (the
-  /// run then starts from the beginning). A checkpoint whose files are
-  /// damaged or missing is an InputError naming the file.
+  /// Read the checkpoint in @p directory (collective). On the number of
+  /// ranks that wrote it each rank reads its own file: @p parts has one
+  /// entry and @p same_partition is true; on another number, every rank
+  /// reads every rank's file (@p parts in the writers' rank order) and picks
+  /// its cells and receivers from them. Returns false, with the reason in
+  /// @p why, when there is no checkpoint of this run (@p run_hash). A
+  /// checkpoint whose files are damaged or missing, or of an older format,
+  /// is an InputError naming the file.
   bool
   read_checkpoint(const std::string &directory, const std::string &run_hash,
-                  CheckpointState &state, std::string &why, MPI_Comm comm);
+                  std::vector<CheckpointState> &parts, bool &same_partition, std::string &why,
+                  MPI_Comm comm);
 
   /// Remove the checkpoint files (rank 0, after the run completed).
   void

@@ -21,7 +21,11 @@
 #endif
 
 #include "wave/elastic_operator.h"
+#include "wave/cell_records.h"
 #include "wave/state_storage.h"
+
+#include <algorithm>
+#include <array>
 
 namespace cocoa::wave
 {
@@ -322,35 +326,61 @@ namespace cocoa::wave
         return energies;
       }
 
-      std::vector<double>
+      InelasticState
       save_state() const override
       {
-        std::vector<double> out = {energies.attenuation, energies.plastic,
-                                   energies.prestress_work, double(steps_done)};
-        out.reserve(n_header + ee.size() + ep.size() + zk.size() + zm.size());
-        for (const auto *a : {&ee, &ep, &zk, &zm})
-          out.insert(out.end(), a->begin(), a->end());
-        return out;
+        InelasticState st;
+        st.sums        = {energies.attenuation, energies.plastic, energies.prestress_work};
+        st.steps       = steps_done;
+        st.cells.width = values_per_cell();
+        std::vector<double> buf(st.cells.width);
+        for_each_cell([&](unsigned batch, unsigned lane, const CellKey &key) {
+          std::size_t k = 0;
+          for (const auto *a : state_arrays())
+            {
+              const std::size_t c = components(*a);
+              for (unsigned q = 0; q < nq; ++q)
+                for (std::size_t j = 0; j < c; ++j)
+                  buf[k++] = double((*a)[((std::size_t(batch) * nq + q) * c + j) * W + lane]);
+            }
+          st.cells.add(key, buf.data());
+        });
+        return st;
       }
 
       void
-      load_state(const std::vector<double> &in) override
+      load_state(const std::vector<double> &sums, unsigned long steps,
+                 const CellLookup &cells) override
       {
-        const std::size_t need = n_header + ee.size() + ep.size() + zk.size() + zm.size();
-        if (in.size() != need)
+        const std::size_t width = values_per_cell();
+        if (sums.size() != 3 || (cells.size() != 0 && cells.width() != width))
           throw std::runtime_error(
-            "cocoa::wave: the saved quadrature-point state has " + std::to_string(in.size()) +
-            " values where this operator needs " + std::to_string(need) +
-            ": it was written with another mesh, partition (number of ranks), degree, "
-            "rheology or number of relaxation mechanisms");
-        energies.attenuation    = in[0];
-        energies.plastic        = in[1];
-        energies.prestress_work = in[2];
-        steps_done              = static_cast<unsigned long>(in[3]);
-        std::size_t k           = n_header;
-        for (auto *a : {&ee, &ep, &zk, &zm})
-          for (auto &x : *a)
-            x = static_cast<S>(in[k++]);
+            "cocoa::wave: the saved quadrature-point state has " +
+            std::to_string(cells.width()) + " values per cell where this operator needs " +
+            std::to_string(width) +
+            ": it was written with another degree, rheology or number of relaxation "
+            "mechanisms");
+        for (auto *a : state_arrays())
+          std::fill(a->begin(), a->end(), S());
+        for_each_cell([&](unsigned batch, unsigned lane, const CellKey &key) {
+          const double *r = cells.find(key);
+          if (!r)
+            throw std::runtime_error("cocoa::wave: the saved quadrature-point state has no "
+                                     "record of a cell of this mesh: it was written with "
+                                     "another mesh");
+          std::size_t k = 0;
+          for (auto *a : state_arrays())
+            {
+              const std::size_t c = components(*a);
+              for (unsigned q = 0; q < nq; ++q)
+                for (std::size_t j = 0; j < c; ++j)
+                  (*a)[((std::size_t(batch) * nq + q) * c + j) * W + lane] = S(r[k++]);
+            }
+        });
+        energies.attenuation    = sums[0];
+        energies.plastic        = sums[1];
+        energies.prestress_work = sums[2];
+        steps_done              = steps;
       }
 
       std::size_t
@@ -364,7 +394,38 @@ namespace cocoa::wave
     private:
       static constexpr unsigned nq       = Utilities::pow(degree + 1, 3);
       static constexpr unsigned W        = VA::size();
-      static constexpr unsigned n_header = 4;
+      /// The quadrature-point arrays a checkpoint keeps; array a holds
+      /// components(a) values per point, at ((batch nq + q) c + j) W + lane.
+      std::array<AlignedVector<S> *, 4>
+      state_arrays() const
+      {
+        return {&ee, &ep, &zk, &zm};
+      }
+      std::size_t
+      components(const AlignedVector<S> &a) const
+      {
+        const std::size_t n = std::size_t(this->matrix_free.n_cell_batches()) * nq * W;
+        return n ? a.size() / n : 0;
+      }
+      std::size_t
+      values_per_cell() const
+      {
+        std::size_t w = 0;
+        for (const auto *a : state_arrays())
+          w += nq * components(*a);
+        return w;
+      }
+      /// f(batch, lane, cell id) for every cell of this rank (the lanes
+      /// past a batch's last cell are left out: they hold no cell).
+      template <class F>
+      void
+      for_each_cell(const F &f) const
+      {
+        const auto &mf = this->matrix_free;
+        for (unsigned b = 0; b < mf.n_cell_batches(); ++b)
+          for (unsigned l = 0; l < mf.n_active_entries_per_cell_batch(b); ++l)
+            f(b, l, mf.get_cell_iterator(b, l)->id().template to_binary<3>());
+      }
       using Tensor2                      = SymmetricTensor<2, 3, VA>;
 
       /// The symmetric tensor whose 6 raw entries start at entry @p k.

@@ -18,6 +18,7 @@
 #include <deal.II/base/symmetric_tensor.h>
 
 #include "wave/attenuation.h"
+#include "wave/cell_records.h"
 #include "wave/plasticity.h"
 
 #include <functional>
@@ -85,6 +86,16 @@ namespace cocoa::wave
     unsigned long    failure_step  = 0; ///< leapfrog steps done, that one included
   };
 
+  /// What ElasticOperator::save_state() gives (see there).
+  struct InelasticState
+  {
+    /// This rank's dissipated energies: attenuation, plastic, prestress
+    /// work [J] (additive over ranks).
+    std::vector<double> sums;
+    unsigned long       steps = 0; ///< leapfrog steps done (every rank's)
+    CellRecords         cells;     ///< per cell: each array at each point
+  };
+
   class ElasticOperator
   {
   public:
@@ -146,22 +157,28 @@ namespace cocoa::wave
       static const EnergyTally none;
       return none;
     }
-    /// The history state for a checkpoint: the energy tally (attenuation,
-    /// plastic, prestress work, steps) and the quadrature-point state
-    /// (previous elastic strain, plastic strain, memory variables) in this
-    /// rank's cell-batch order, as doubles (exact for a single-precision
-    /// state). Empty for the elastic operator.
-    virtual std::vector<double>
+    /// The history state for a checkpoint: this rank's energy sums, the
+    /// steps done, and the quadrature-point state (previous elastic strain,
+    /// plastic strain, memory variables) of each locally owned cell keyed by
+    /// its cell id, as doubles (exact for a single-precision state): a run
+    /// on any number of ranks finds its cells' state. Empty for the elastic
+    /// operator.
+    virtual InelasticState
     save_state() const
     {
       return {};
     }
-    /// Restore what save_state() gave on the same mesh, partition and
-    /// model; throws std::runtime_error, naming the mismatch, otherwise.
+    /// Restore a state saved on any partition of the same mesh and model:
+    /// @p sums are this rank's share of the energy sums (a rank's own on the
+    /// same partition; on another, rank 0 takes the old ranks' total and the
+    /// others zero), @p steps the steps done, @p cells every old rank's cell
+    /// records (at least this rank's cells). Throws std::runtime_error,
+    /// naming the mismatch, otherwise.
     virtual void
-    load_state(const std::vector<double> &state)
+    load_state(const std::vector<double> &sums, unsigned long steps, const CellLookup &cells)
     {
-      if (!state.empty())
+      (void)steps;
+      if (!sums.empty() || cells.size() != 0)
         throw std::runtime_error("cocoa::wave: a saved inelastic state cannot be loaded "
                                  "into the elastic operator (the rheology differs)");
     }

@@ -273,20 +273,107 @@ namespace cocoa::wave
   }
 
   void
-  ReceiverSet::load_state(const std::vector<double> &state)
+  ReceiverSet::local_ids(std::vector<double> &receiver_ids,
+                         std::vector<double> &section_ids) const
   {
-    Taker t{state};
-    t.take(times);
-    t.take(u_hist);
-    t.take(v_hist);
-    t.take(a_hist);
-    t.take(section_v);
-    t.take(section_steps);
-    t.take(section_times_done);
-    if (t.k != state.size() || u_hist.size() != times.size() * receivers->local_points().size() ||
-        section_v.size() != section_steps.size() * section->local_points().size())
-      throw InputError("A wave checkpoint's receiver histories do not fit this run's "
-                       "receivers on this rank (another mesh, receiver set or partition).");
+    receiver_ids.assign(receivers->local_points().begin(), receivers->local_points().end());
+    section_ids.assign(section->local_points().begin(), section->local_points().end());
+  }
+
+  namespace
+  {
+    /// One rank's saved samples, as save_state() wrote them.
+    struct Saved
+    {
+      std::vector<double>                times, section_times_done;
+      std::vector<unsigned long>         section_steps;
+      std::vector<std::array<double, 3>> u, v, a, section_v;
+    };
+
+    Saved
+    parse(const std::vector<double> &state)
+    {
+      Saved  s;
+      Taker t{state};
+      t.take(s.times);
+      t.take(s.u);
+      t.take(s.v);
+      t.take(s.a);
+      t.take(s.section_v);
+      t.take(s.section_steps);
+      t.take(s.section_times_done);
+      if (t.k != state.size())
+        throw InputError("A wave checkpoint's receiver histories are malformed.");
+      return s;
+    }
+
+    /// out[sample][i] = the saved history of point ids[i], found in the
+    /// part and column @p where gives it (samples x points, row-major).
+    std::vector<std::array<double, 3>>
+    reassemble(const std::vector<unsigned> &ids, std::size_t n_samples,
+               const std::map<unsigned, std::pair<std::size_t, std::size_t>> &where,
+               const std::vector<const std::vector<std::array<double, 3>> *> &data,
+               const std::vector<std::size_t> &n_old, const char *what)
+    {
+      std::vector<std::array<double, 3>> out(n_samples * ids.size());
+      for (std::size_t i = 0; i < ids.size(); ++i)
+        {
+          const auto it = where.find(ids[i]);
+          if (it == where.end())
+            throw InputError(std::string("A wave checkpoint has no saved history of ") + what +
+                             " " + std::to_string(ids[i]) +
+                             " (another mesh or receiver set).");
+          const auto [part, col] = it->second;
+          for (std::size_t k = 0; k < n_samples; ++k)
+            out[k * ids.size() + i] = (*data[part])[k * n_old[part] + col];
+        }
+      return out;
+    }
+  } // namespace
+
+  void
+  ReceiverSet::load_state(const std::vector<SavedPart> &parts)
+  {
+    std::vector<Saved> saved;
+    for (const auto &p : parts)
+      saved.push_back(parse(*p.state));
+    if (saved.empty())
+      throw InputError("A wave checkpoint holds no receiver histories.");
+    const Saved &first = saved.front();
+    // Where each point's history is: (part, column); the counts must fit.
+    std::map<unsigned, std::pair<std::size_t, std::size_t>> at_r, at_s;
+    std::vector<std::size_t> n_r(saved.size()), n_s(saved.size());
+    for (std::size_t k = 0; k < saved.size(); ++k)
+      {
+        const Saved &s = saved[k];
+        n_r[k]         = parts[k].receiver_ids->size();
+        n_s[k]         = parts[k].section_ids->size();
+        if (s.times != first.times || s.section_steps != first.section_steps ||
+            s.section_times_done != first.section_times_done ||
+            s.u.size() != s.times.size() * n_r[k] || s.v.size() != s.u.size() ||
+            s.a.size() != s.u.size() || s.section_v.size() != s.section_steps.size() * n_s[k])
+          throw InputError("A wave checkpoint's receiver histories do not fit each other "
+                           "(the ranks' sample counts or point counts differ).");
+        for (std::size_t c = 0; c < n_r[k]; ++c)
+          at_r[unsigned((*parts[k].receiver_ids)[c])] = {k, c};
+        for (std::size_t c = 0; c < n_s[k]; ++c)
+          at_s[unsigned((*parts[k].section_ids)[c])] = {k, c};
+      }
+    auto column = [&](auto member) {
+      std::vector<const std::vector<std::array<double, 3>> *> d;
+      for (const auto &s : saved)
+        d.push_back(&(s.*member));
+      return d;
+    };
+    const auto &ids = receivers->local_points();
+    times           = first.times;
+    u_hist = reassemble(ids, times.size(), at_r, column(&Saved::u), n_r, "receiver");
+    v_hist = reassemble(ids, times.size(), at_r, column(&Saved::v), n_r, "receiver");
+    a_hist = reassemble(ids, times.size(), at_r, column(&Saved::a), n_r, "receiver");
+    section_steps      = first.section_steps;
+    section_times_done = first.section_times_done;
+    section_v          = reassemble(section->local_points(), section_steps.size(), at_s,
+                           column(&Saved::section_v), n_s, "cross-section point");
   }
 
   namespace

@@ -55,8 +55,20 @@ namespace cocoa::wave
     /// and back (on the same partition; InputError if malformed).
     std::vector<double>
     save_state() const;
+    /// The global ids of this rank's receivers and cross-section points, in
+    /// the order of save_state()'s samples.
     void
-    load_state(const std::vector<double> &state);
+    local_ids(std::vector<double> &receiver_ids, std::vector<double> &section_ids) const;
+    /// Restore this rank's samples from what save_state() and local_ids()
+    /// gave on each rank of a checkpoint (all ranks' parts, or only this
+    /// rank's on the same partition). InputError if malformed or if one of
+    /// this rank's points has no saved history.
+    struct SavedPart
+    {
+      const std::vector<double> *state, *receiver_ids, *section_ids;
+    };
+    void
+    load_state(const std::vector<SavedPart> &parts);
 
     unsigned
     n_receivers() const

@@ -59,15 +59,16 @@ namespace cocoa::wave
       "displacement, velocity, memory variables, plastic state, projectile, receiver "
       "histories and energy tally after a whole step, in the output directory "
       "(wave_checkpoint.h5 and one wave_checkpoint.stepN.rankK.h5 per rank; removed when "
-      "the run completes). A restart continues bit for bit; it needs the same number "
-      "of ranks.");
+      "the run completes). A restart on the same number of ranks continues bit for bit; "
+      "on another number, each rank takes its cells and receivers from every rank's file "
+      "and the results equal an uninterrupted run's on that number to round-off.");
     d("Checkpoint/At signal", "true", Bool(), "-",
       "At SIGTERM or SIGINT (a batch system's time limit, Ctrl-C), write a checkpoint "
       "after the current step and stop (exit code 143 or 130); false: stop without one "
       "(a rerun continues from the last periodic checkpoint, if any).");
     d("Checkpoint/Resume", "true", Bool(), "-",
       "If the output directory holds a checkpoint of this same run (same parameters "
-      "and inputs, same number of ranks), continue from it.");
+      "and inputs; any number of ranks), continue from it.");
 
     d("Mesh/Type", "gmsh ball",
       Selection("gmsh ball|built-in ball|gmsh ellipsoid|shape model|gmsh file|cube"), "-",

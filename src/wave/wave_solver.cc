@@ -27,6 +27,7 @@
 #include <deal.II/fe/mapping_q.h>
 #include <deal.II/numerics/vector_tools.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <iostream>
@@ -104,8 +105,12 @@ namespace cocoa::wave
     CheckpointState checkpoint_state(unsigned long steps, const ReceiverSet *receivers,
                                      const SnapshotWriter *snapshots, double reference_energy,
                                      double body_work, const RunSummary &summary) const;
-    /// Continue from a checkpoint of this run in @p out, if there is one:
-    /// returns the steps done (0: none).
+    /// u and v at the dofs of each owned cell, keyed by cell id.
+    CellRecords cell_dof_records() const;
+    /// The owned entries of u and v from such records (any partition's).
+    void load_cell_dofs(const CellLookup &cells);
+    /// Continue from a checkpoint of this run in @p out, if there is one
+    /// (written on any number of ranks): returns the steps done (0: none).
     unsigned long resume(OutputDirectory &out, ReceiverSet *receivers,
                          SnapshotWriter *snapshots, CsvWriter &energy_csv,
                          double &reference_energy, double &body_work, RunSummary &summary);
@@ -874,10 +879,16 @@ namespace cocoa::wave
     CheckpointState st;
     st.step   = steps;
     st.n_dofs = double(dof_handler.n_dofs());
-    st.u.assign(u.begin(), u.begin() + u.locally_owned_size());
-    st.v.assign(v.begin(), v.begin() + v.locally_owned_size());
-    st.inelastic   = op->save_state();
-    st.receivers   = receivers ? receivers->save_state() : std::vector<double>();
+    st.dofs                = cell_dof_records();
+    InelasticState history = op->save_state();
+    st.inelastic_sums      = history.sums;
+    st.inelastic_steps     = history.steps;
+    st.inelastic           = std::move(history.cells);
+    if (receivers)
+      {
+        st.receivers = receivers->save_state();
+        receivers->local_ids(st.receiver_ids, st.section_ids);
+      }
     st.energy_rows = energy_rows;
     st.scalars     = {projectile ? projectile->position() : 0.0,
                       projectile ? projectile->velocity() : 0.0,
@@ -897,33 +908,112 @@ namespace cocoa::wave
     return st;
   }
 
+  CellRecords
+  WaveSolver::Impl::cell_dof_records() const
+  {
+    // Copies with their ghost entries up to date: every dof of an owned cell.
+    VectorType ug(u), vg(v);
+    ug.update_ghost_values();
+    vg.update_ghost_values();
+    const unsigned      n = dof_handler.get_fe().n_dofs_per_cell();
+    CellRecords         r;
+    std::vector<double> values(2 * n);
+    r.width = values.size();
+    Vector<double> cu(n), cv(n);
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          cell->get_dof_values(ug, cu);
+          cell->get_dof_values(vg, cv);
+          std::copy(cu.begin(), cu.end(), values.begin());
+          std::copy(cv.begin(), cv.end(), values.begin() + n);
+          r.add(cell->id().to_binary<3>(), values.data());
+        }
+    return r;
+  }
+
+  void
+  WaveSolver::Impl::load_cell_dofs(const CellLookup &cells)
+  {
+    const unsigned n = dof_handler.get_fe().n_dofs_per_cell();
+    if (cells.width() != 2 * n)
+      throw std::runtime_error("its dof values have " + std::to_string(cells.width() / 2) +
+                               " values per cell where this mesh has " + std::to_string(n) +
+                               " (another degree)");
+    const auto &                         owned = *u.get_partitioner();
+    std::vector<types::global_dof_index> dofs(n);
+    std::vector<char>                    set(u.locally_owned_size(), 0);
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          const double *r = cells.find(cell->id().to_binary<3>());
+          if (!r)
+            throw std::runtime_error("it has no dof values for cell " + cell->id().to_string() +
+                                     " of this mesh (another mesh)");
+          cell->get_dof_indices(dofs);
+          for (unsigned i = 0; i < n; ++i)
+            if (owned.in_local_range(dofs[i]))
+              {
+                const auto k = owned.global_to_local(dofs[i]);
+                u.local_element(k) = r[i];
+                v.local_element(k) = r[n + i];
+                set[k]             = 1;
+              }
+        }
+    if (std::find(set.begin(), set.end(), 0) != set.end())
+      throw std::runtime_error("some of this rank's dofs lie on no cell of its records");
+  }
+
   unsigned long
   WaveSolver::Impl::resume(OutputDirectory &out, ReceiverSet *receivers,
                            SnapshotWriter *snapshots, CsvWriter &energy_csv,
                            double &reference_energy, double &body_work, RunSummary &summary)
   {
-    CheckpointState st;
-    std::string     why;
-    if (!read_checkpoint(out.directory(), out.parameter_hash(), st, why, comm))
-      {
-        if (verbose && why.find("ranks") != std::string::npos)
-          std::cout << "wave: not resuming: " << why << "; starting from t = 0" << std::endl;
-        return 0;
-      }
-    // Every rank checks its part before any takes it (the same partition).
-    std::string problem;
+    std::vector<CheckpointState> parts;
+    bool                         same = false;
+    std::string                  why;
+    if (!read_checkpoint(out.directory(), out.parameter_hash(), parts, same, why, comm))
+      return 0;
+    if (verbose && !same)
+      std::cout << "wave: " << why << ": each rank takes its cells and receivers from every "
+                << "rank's file (the results equal an uninterrupted run's to round-off, not "
+                << "bit for bit)" << std::endl;
+    const CheckpointState &st = parts.front();
+    // Every rank checks its part before any takes it.
+    std::string       problem;
     const std::size_t n_energy = energy_columns().size();
-    if (st.n_dofs != double(dof_handler.n_dofs()) || st.u.size() != u.locally_owned_size() ||
-        st.v.size() != v.locally_owned_size())
-      problem = "its displacement does not fit this mesh on this rank";
-    else if (st.scalars.size() != 12 || st.energy_rows.size() % n_energy != 0)
-      problem = "its solver sums are malformed";
-    else
+    for (const auto &p : parts)
+      if (p.n_dofs != double(dof_handler.n_dofs()))
+        problem = "it was written for a mesh of " + std::to_string((unsigned long)p.n_dofs) +
+                  " dofs";
+      else if (p.scalars.size() != 12 || p.energy_rows.size() % n_energy != 0 ||
+               p.scalars != st.scalars || p.energy_rows != st.energy_rows ||
+               p.inelastic_sums.size() != st.inelastic_sums.size())
+        problem = "its solver sums are malformed";
+    if (problem.empty())
       try
         {
-          op->load_state(st.inelastic);
+          std::vector<const CellRecords *> dofs, history;
+          std::vector<ReceiverSet::SavedPart> saved;
+          std::vector<double> sums = st.inelastic_sums;
+          if (!same) // the old ranks' total on rank 0
+            for (std::size_t k = 0; k < sums.size(); ++k)
+              {
+                sums[k] = 0;
+                if (Utilities::MPI::this_mpi_process(comm) == 0)
+                  for (const auto &p : parts)
+                    sums[k] += p.inelastic_sums[k];
+              }
+          for (const auto &p : parts)
+            {
+              dofs.push_back(&p.dofs);
+              history.push_back(&p.inelastic);
+              saved.push_back({&p.receivers, &p.receiver_ids, &p.section_ids});
+            }
+          load_cell_dofs(CellLookup(dofs));
+          op->load_state(sums, st.inelastic_steps, CellLookup(history));
           if (receivers)
-            receivers->load_state(st.receivers);
+            receivers->load_state(saved);
         }
       catch (const std::exception &e)
         {
@@ -936,8 +1026,6 @@ namespace cocoa::wave
                        (problem.empty() ? std::string(" on another rank") : ": " + problem) +
                        ". Remove it and the wave_checkpoint.step*.h5 files next to it to "
                        "start the wave stage from the beginning.");
-    std::copy(st.u.begin(), st.u.end(), u.begin());
-    std::copy(st.v.begin(), st.v.end(), v.begin());
     if (projectile)
       projectile->set_state(st.scalars[0], st.scalars[1]);
     source_work                  = st.scalars[2];

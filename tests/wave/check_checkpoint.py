@@ -20,9 +20,11 @@ cross-section histories, the energy tally and the snapshots), on 2 ranks:
 - kill -9 of both ranks after a periodic checkpoint: the rerun resumes from
   it and equals the reference bit for bit;
 - a damaged rank file stops the rerun with exit code 2 naming it;
-- the checkpoint of 2 ranks given to 1 rank: the run says why it does not
-  resume and starts from t = 0 (a restart on another rank count is not
-  implemented);
+- the checkpoint of 2 ranks resumed on 1 rank, and of 1 rank on 2: the
+  run says so, resumes, and its results equal an uninterrupted run's on
+  the new rank count to 1e-12 of each field's largest value (round-off: the
+  sums run in another order); the 1- and 2-rank references' own difference
+  is printed beside it;
 - the checkpoint files are gone once a run completes;
 - the comparison itself sees a change of one value by one ulp in
   cross_section.h5 and of one byte in a snapshot (so that it can fail).
@@ -92,10 +94,11 @@ def checkpoint_step(out):
         return None
 
 
-def interrupt(out, sig):
-    """Start the run; once its first checkpoint exists, send @p sig to both
-    ranks; returns (exit code, output, step of the checkpoint seen)."""
-    p = subprocess.Popen(command(out), stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+def interrupt(out, sig, np_=2):
+    """Start the run on @p np_ ranks; once its first checkpoint exists, send
+    @p sig to every rank; returns (exit code, output, step of the checkpoint
+    seen)."""
+    p = subprocess.Popen(command(out, np_), stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                          text=True, start_new_session=True)
     seen = None
     t0 = time.time()
@@ -152,6 +155,59 @@ def differences(out, ref):
     if summary(out) != summary(ref):
         bad.append("wave_summary.json")
     return bad
+
+
+def deviation(out, ref):
+    """The largest difference between @p out's and @p ref's results relative
+    to each field's scale: every HDF5 dataset of FILES (NaN where the other
+    is NaN) against its largest magnitude, and every numeric column of the
+    CSV files against the largest magnitude of the file's columns in the
+    same unit (the balance error against the energies, the momentum across
+    the impact axis, zero but for round-off, against the momentum along
+    it); inf if a file, a dataset, a shape or a NaN pattern differs."""
+    worst = 0.0
+
+    def compare(a, b, scale=None):
+        nonlocal worst
+        a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+        if a.shape != b.shape or not np.array_equal(np.isnan(a), np.isnan(b)):
+            worst = np.inf
+            return
+        ok = np.isfinite(a)
+        if scale is None:
+            scale = np.max(np.abs(b[ok])) if ok.any() else 0.0
+        if scale > 0 and ok.any():
+            worst = max(worst, float(np.max(np.abs(a[ok] - b[ok])) / scale))
+
+    def unit(column):
+        m = re.search(r"_(kg_m_s|m_s2|m_s|J|m|s|deg)$", column)
+        return m.group(1) if m else column
+    for name in FILES:
+        fa, fb = os.path.join(out, name), os.path.join(ref, name)
+        if not (os.path.exists(fa) and os.path.exists(fb)):
+            return np.inf
+        if name.endswith(".h5"):
+            with h5py.File(fa, "r") as x, h5py.File(fb, "r") as y:
+                names = []
+                x.visit(lambda k: names.append(k) if isinstance(x[k], h5py.Dataset) else None)
+                for k in names:
+                    if k not in y or x[k].dtype.kind not in "fiu":
+                        worst = np.inf if k not in y else worst
+                        continue
+                    compare(x[k][()], y[k][()])
+        else:
+            ta = np.genfromtxt(fa, delimiter=",", names=True)
+            tb = np.genfromtxt(fb, delimiter=",", names=True)
+            if ta.dtype.names != tb.dtype.names:
+                return np.inf
+            scales = {}
+            for c in tb.dtype.names:
+                finite = tb[c][np.isfinite(tb[c])]
+                if finite.size:
+                    scales[unit(c)] = max(scales.get(unit(c), 0.0), float(np.max(np.abs(finite))))
+            for c in ta.dtype.names:
+                compare(ta[c], tb[c], scales.get(unit(c), 0.0))
+    return worst
 
 
 def same(out, ref, what, at):
@@ -263,14 +319,32 @@ expect("a damaged checkpoint: exit code 2", rc == 2, log)
 expect("a damaged checkpoint: the message names the file",
        bool(files) and os.path.basename(files[-1]) in log and "cannot be used" in log, log)
 
-# Another rank count: said, and started from the beginning.
-out = fresh("ranks")
-rc, log, seen = interrupt(out, signal.SIGTERM)
-expect("ranks: the 2-rank run stopped at SIGTERM (exit code 143)", rc == 143, log)
-rc, log = run(out, 1)
-expect("1 rank after a 2-rank checkpoint: completes", rc == 0, log)
-expect("1 rank after a 2-rank checkpoint: says why it does not resume",
-       "written on 2 ranks and this run has 1" in log and "resuming from" not in log, log)
+# Another rank count: every rank takes its cells and receivers from every
+# rank's file; the results equal an uninterrupted run on the new rank count
+# to round-off (TOLERANCE relative to each field's largest value), not bit
+# for bit: the sums run in another order. The difference between the
+# uninterrupted 1- and 2-rank runs is printed beside it, as the scale of
+# that round-off.
+TOLERANCE = 1e-12
+ref1 = fresh("reference_1rank")
+rc, log = run(ref1, 1)
+expect("the 1-rank reference completes", rc == 0, log)
+print(f"     1 vs 2 ranks, uninterrupted: largest relative difference {deviation(ref1, ref):.2e}")
+for old_n, new_n, reference in [(2, 1, ref1), (1, 2, ref)]:
+    what = f"{new_n} rank{'s' if new_n > 1 else ''} after a {old_n}-rank checkpoint"
+    out = fresh(f"ranks{old_n}to{new_n}")
+    rc, log, seen = interrupt(out, signal.SIGTERM, old_n)
+    expect(f"{what}: the {old_n}-rank run stopped at SIGTERM (exit code 143)", rc == 143, log)
+    at = checkpoint_step(out)
+    rc, log = run(out, new_n)
+    expect(f"{what}: completes", rc == 0, log)
+    expect(f"{what}: says so and resumes from step {at}",
+           f"written on {old_n} ranks and this run has {new_n}" in log and
+           f"resuming from" in log and f"at step {at} " in log, log)
+    d = deviation(out, reference)
+    expect(f"{what}: every result equals the uninterrupted {new_n}-rank run's to "
+           f"{TOLERANCE:g} (largest relative difference {d:.2e})", d <= TOLERANCE)
+    expect(f"{what}: no checkpoint left", not glob.glob(os.path.join(out, "wave_checkpoint*")))
 
 if failures:
     sys.exit("FAIL: " + "; ".join(failures))

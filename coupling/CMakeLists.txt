@@ -1,5 +1,6 @@
 # The coupling between stages and the pipeline driver (`cocoa FILE.prm`).
 add_library(cocoa_coupling STATIC
+  aggregate_source.cc
   box_placement.cc
   collective_error.cc
   crater_zone.cc
@@ -9,6 +10,7 @@ add_library(cocoa_coupling STATIC
   ejecta_cohesion.cc
   ejecta_crater.cc
   ejecta_stage.cc
+  fixed_width_bins.cc
   floor_pulse.cc
   floor_stage.cc
   local_gravity.cc

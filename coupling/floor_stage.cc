@@ -4,7 +4,9 @@
 #include "common/error.h"
 #include "common/hdf5_file.h"
 #include "common/json.h"
+#include "coupling/aggregate_source.h"
 #include "coupling/crater_zone.h"
+#include "coupling/fixed_width_bins.h"
 #include "coupling/floor_pulse.h"
 #include "coupling/local_gravity.h"
 #include "coupling/surface_history.h"
@@ -23,6 +25,11 @@ namespace cocoa::coupling
     struct FloorSettings
     {
       std::string         history;
+      /// Coupling/Floor/Source = aggregate: the aggregate run's folder, the
+      /// width of its bins [deg]; max_depth is then the aggregate's entry.
+      bool                aggregate = false;
+      std::string         aggregate_run;
+      double              bin_width = 10;
       double              max_depth = 1;
       unsigned int        stride    = 1;
       PulseWindowSettings window;
@@ -39,6 +46,21 @@ namespace cocoa::coupling
       FloorSettings s;
       s.history               = p.get(F + "Surface history");
       s.max_depth             = p.non_negative(F + "Receiver depth");
+      s.aggregate             = p.get(F + "Source") == "aggregate";
+      if (s.aggregate)
+        {
+          s.aggregate_run = p.get(F + "Aggregate/Run");
+          if (s.aggregate_run.empty())
+            throw p.error(F + "Aggregate/Run",
+                          "'Coupling/Floor/Source = aggregate' needs the folder of a cocoa-dem "
+                          "aggregate run.");
+          s.history   = AggregateRun(s.aggregate_run).history;
+          s.max_depth = p.non_negative(F + "Aggregate/Receiver depth");
+          s.bin_width = p.positive(F + "Aggregate/Bin width");
+          if (!divides_half_circle(s.bin_width))
+            throw p.error(F + "Aggregate/Bin width",
+                          "must divide 180 deg into a whole number of bins (e.g. 5, 10, 15, 30).");
+        }
       s.stride                = static_cast<unsigned int>(p.get_integer(F + "Ring stride"));
       s.window.quiet_fraction = p.in_open_interval(F + "Quiet fraction", 0, 1, "a fraction");
       s.window.quiet_duration = p.positive(F + "Quiet duration");
@@ -74,9 +96,30 @@ namespace cocoa::coupling
                    const std::string &unit, const std::string &doc) {
         cocoa::declare(prm, F + name, def, pat, unit, doc);
       };
+      d("Source", "wave", Selection("wave|aggregate"), "-",
+        "Where the floor motion comes from: 'wave', the continuum wave stage's "
+        "receivers (rings of equal theta; 'Surface history'); 'aggregate', the "
+        "near-surface grains of a cocoa-dem rubble-pile aggregate run "
+        "('Aggregate/Run'), binned in theta by 'Aggregate/Bin width' (the pipeline "
+        "then does not run its wave stage; doc/pipeline.md).");
       d("Surface history", "results/wave/surface_history.h5", Anything(), "path",
         "The wave stage's surface_history.h5 (the pipeline sets it to its wave "
-        "stage's output).");
+        "stage's output). Not used with 'Source = aggregate'.");
+      d("Aggregate/Run", "", Anything(), "path",
+        "With 'Source = aggregate': the output folder of a cocoa-dem run with "
+        "'DEM/Mode = aggregate' (its surface_history.h5 and system.json are read; "
+        "its body must be this file's System/Dimorphos and its momentum System/"
+        "Projectile's).");
+      d("Aggregate/Bin width", "10", Double(0, 180), "deg",
+        "With 'Source = aggregate': the surface is cut into bands of this width in "
+        "theta (it must divide 180); a band's floor motion is the pointwise median "
+        "of the radial velocity of the grains whose theta falls in it. A band "
+        "without a grain stops the run before any work.");
+      d("Aggregate/Receiver depth", "7", Double(0), "m",
+        "With 'Source = aggregate': grains whose centre lies at most this deep "
+        "below the aggregate's sphere enter a band's median (grain centres lie "
+        "about a grain radius deep; the aggregate's own receivers are those within "
+        "DEM/Aggregate/Receivers/Depth, 7 m by default).");
       d("Receiver depth", "1", Double(0), "m",
         "Receivers at most this deep below the surface enter a bin's median "
         "history (the regolith layer is centimetres thick: the nominal wave "
@@ -125,6 +168,45 @@ namespace cocoa::coupling
       return buf;
     }
 
+    /// The aggregate source's checks before any work (coupling/aggregate_source.h),
+    /// its bins included, as an error of 'Aggregate/Run'.
+    void
+    check_aggregate(const Parameters &p, const System &system, const FloorSettings &s)
+    {
+      try
+        {
+          const AggregateRun       run(s.aggregate_run);
+          const AggregateReceivers r = check_aggregate_run(
+            run, {system.dimorphos_radius, system.dimorphos_mass, system.projectile.momentum});
+          fixed_width_bins(r.theta_deg, r.depth, s.max_depth, s.bin_width, system.dimorphos_radius,
+                           run.history);
+        }
+      catch (const InputError &e)
+        {
+          throw p.error(F + "Aggregate/Run", e.what());
+        }
+    }
+
+    /// The bins of either source.
+    std::vector<ThetaBin>
+    bins_of(const SurfaceHistory &h, const FloorSettings &s, double radius)
+    {
+      if (s.aggregate)
+        return fixed_width_bins(h.theta_deg, h.depth, s.max_depth, s.bin_width, radius, h.path);
+      return make_bins(h, s.max_depth, s.stride, radius);
+    }
+
+    /// The largest outward radial velocity of any receiver [m/s] (the
+    /// aggregate's max_peak_vr_m_s, as the wave stage's wave_summary.json has it).
+    double
+    max_radial_velocity(const SurfaceHistory &h)
+    {
+      double m = -INFINITY;
+      for (double v : h.radial_velocity)
+        m = std::max(m, v);
+      return m;
+    }
+
     void
     run(RunContext &ctx)
     {
@@ -133,11 +215,13 @@ namespace cocoa::coupling
         return; // serial and quick: rank 0 does it
       std::ostream &       log = std::cout;
       const SurfaceHistory h   = SurfaceHistory::read(s.history);
-      const auto bins = make_bins(h, s.max_depth, s.stride, ctx.system.dimorphos_radius);
+      const auto           bins = bins_of(h, s, ctx.system.dimorphos_radius);
       log << "floor: " << h.nr << " receivers, " << h.nt << " samples to t = " << h.time.back()
           << " s from " << s.history << "; " << bins.size()
           << " theta bins (median over the receivers at most " << s.max_depth
-          << " m deep on each ring)\n";
+          << (s.aggregate ? " m deep in each " + fmt("%g", s.bin_width) +
+                              " deg band: the aggregate's grains)\n" :
+                            " m deep on each ring)\n");
       CsvWriter table({"theta_deg", "theta_low_deg", "theta_high_deg", "area_m2",
                        "n_receivers", "gravity_m_s2", "gravity_min_m_s2", "gravity_max_m_s2",
                        "window_start_s", "window_end_s", "delay_s", "peak_time_s",
@@ -230,6 +314,11 @@ namespace cocoa::coupling
         }
       table.write(ctx.output.file("floor_bins.csv"));
       JsonObject j;
+      j.add("source", s.aggregate ? "aggregate" : "wave");
+      if (s.aggregate)
+        j.add("aggregate_run", s.aggregate_run)
+          .add("bin_width_deg", s.bin_width)
+          .add("max_peak_vr_m_s", max_radial_velocity(h));
       j.add("surface_history", s.history)
         .add("n_bins", double(bins.size()))
         .add("n_bins_run", double(n_run))
@@ -241,8 +330,12 @@ namespace cocoa::coupling
         .add("truncated_pulse_end", s.window.taper_truncated_end ? "taper" : "hold")
         .add("n_bins_truncated", double(n_truncated))
         .add("record_end_s", h.time.back())
-        .add("median_over", "the radial velocity of the receivers of the bin's ring at most " +
-                              fmt("%g", s.max_depth) + " m deep (all azimuths), pointwise in time");
+        .add("median_over",
+             s.aggregate ? "the radial velocity of the aggregate's grains whose theta falls in the "
+                           "bin's band and whose centre is at most " +
+                             fmt("%g", s.max_depth) + " m deep, pointwise in time" :
+                           "the radial velocity of the receivers of the bin's ring at most " +
+                             fmt("%g", s.max_depth) + " m deep (all azimuths), pointwise in time");
       write_file_atomically(ctx.output.file("floor_summary.json"), j.str());
       log << "floor: " << n_run << " of " << bins.size() << " bins shaken enough to run the DEM"
           << (skipped.empty() ? "" : "; skipped (|a| < g): theta = " + skipped + " deg")
@@ -315,9 +408,17 @@ namespace cocoa::coupling
     s.purpose     = "coupling wave -> dem: each theta bin's floor-motion table and local gravity";
     s.parallelism = "serial (rank 0; a second).";
     s.declare     = declare;
-    s.check_parameters = [](const Parameters &p, const System &) { parse(p); };
-    s.check = [](const Parameters &p, const System &) {
+    // The aggregate source is no earlier stage's output: it is checked in
+    // full before any work.
+    s.check_parameters = [](const Parameters &p, const System &system) {
       const FloorSettings s = parse(p);
+      if (s.aggregate)
+        check_aggregate(p, system, s);
+    };
+    s.check = [](const Parameters &p, const System &system) {
+      const FloorSettings s = parse(p);
+      if (s.aggregate)
+        return check_aggregate(p, system, s);
       try
         {
           const H5Reader probe(s.history);

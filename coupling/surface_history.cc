@@ -24,8 +24,10 @@ namespace cocoa::coupling
     SurfaceHistory s;
     s.path = path;
     auto bad = [&](const std::string &dataset, const std::string &why) {
-      return InputError("'" + path + "', dataset '" + dataset + "': " + why +
-                        " (doc/exchange.md, wave -> coupling; rerun the wave stage).");
+      return InputError(
+        "'" + path + "', dataset '" + dataset + "': " + why +
+        " (doc/exchange.md, wave -> coupling; rerun the stage that wrote it: the wave "
+        "stage, or the DEM aggregate with Coupling/Floor/Source = aggregate).");
     };
     const Array t = h5.read("time", 1);
     s.nt          = t.size();

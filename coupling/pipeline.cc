@@ -1,17 +1,18 @@
 #include "coupling/pipeline.h"
 
 #include "common/application.h"
-#include "common/error.h"
 #include "common/cpu_check.h"
 #include "common/data_directory.h"
+#include "common/error.h"
 #include "common/file_integrity.h"
 #include "common/hash.h"
 #include "common/interrupt.h"
-#include "common/provenance.h"
-#include "common/version.h"
 #include "common/json.h"
 #include "common/output_directory.h"
 #include "common/progress.h"
+#include "common/provenance.h"
+#include "common/version.h"
+#include "coupling/aggregate_source.h"
 #include "coupling/collective_error.h"
 #include "coupling/dem_bins_stage.h"
 #include "coupling/ejecta_stage.h"
@@ -52,10 +53,21 @@ namespace cocoa::coupling
       std::function<void(ParameterHandler &, const Parameters &pipeline,
                          const std::string &root, bool ready)>
         connect;
-      /// The earlier steps' files this step reads: their contents' hashes
-      /// enter this step's input hash.
-      std::function<std::vector<std::string>(const std::string &root)> inputs;
+      /// The files this step reads (earlier steps' outputs, or the aggregate
+      /// run the floor reads): their contents' hashes enter this step's input
+      /// hash.
+      std::function<std::vector<std::string>(const std::string &root, const Parameters &pipeline)>
+        inputs;
+      /// Whether the run needs this step (empty: always); a step not needed
+      /// is not run and later steps do not read it.
+      std::function<bool(const Parameters &pipeline)> needed;
     };
+
+    bool
+    floor_from_aggregate(const Parameters &p)
+    {
+      return p.get("Coupling/Floor/Source") == "aggregate";
+    }
 
     std::vector<std::string>
     existing(std::vector<std::string> files)
@@ -74,20 +86,28 @@ namespace cocoa::coupling
     steps()
     {
       std::vector<Step> s;
-      s.push_back({"wave", wave::make_stage, nullptr, nullptr});
+      // With Coupling/Floor/Source = aggregate the floor reads an aggregate
+      // run's receivers, and the wave stage is not run.
+      s.push_back({"wave", wave::make_stage, nullptr, nullptr, [](const Parameters &p) {
+                     return !floor_from_aggregate(p);
+                   }});
       s.push_back({"floor", make_floor_stage,
-                   [](ParameterHandler &h, const Parameters &, const std::string &root, bool) {
-                     set_entry(h, "Coupling/Floor/Surface history",
-                               root + "/wave/surface_history.h5");
+                   [](ParameterHandler &h, const Parameters &p, const std::string &root, bool) {
+                     if (!floor_from_aggregate(p))
+                       set_entry(h, "Coupling/Floor/Surface history",
+                                 root + "/wave/surface_history.h5");
                    },
-                   [](const std::string &root) {
-                     return std::vector<std::string>{root + "/wave/surface_history.h5"};
+                   [](const std::string &root, const Parameters &p) {
+                     if (!floor_from_aggregate(p))
+                       return std::vector<std::string>{root + "/wave/surface_history.h5"};
+                     const AggregateRun a(p.get("Coupling/Floor/Aggregate/Run"));
+                     return std::vector<std::string>{a.history, a.system};
                    }});
       s.push_back({"dem", make_dem_bins_stage,
                    [](ParameterHandler &h, const Parameters &, const std::string &root, bool) {
                      set_entry(h, "Coupling/DEM/Floor bins", root + "/floor/floor_bins.csv");
                    },
-                   [](const std::string &root) {
+                   [](const std::string &root, const Parameters &) {
                      std::vector<std::string> f{root + "/floor/floor_bins.csv"};
                      if (fs::exists(f[0]))
                        for (const auto &b : read_floor_bins(f[0]))
@@ -99,7 +119,7 @@ namespace cocoa::coupling
                      set_entry(h, "Coupling/Ejecta/Floor bins", root + "/floor/floor_bins.csv");
                      set_entry(h, "Coupling/Ejecta/DEM directory", root + "/dem");
                    },
-                   [](const std::string &root) {
+                   [](const std::string &root, const Parameters &) {
                      std::vector<std::string> f{root + "/floor/floor_bins.csv"};
                      if (fs::exists(f[0]))
                        for (const auto &b : read_floor_bins(f[0]))
@@ -113,7 +133,7 @@ namespace cocoa::coupling
                      set_entry(h, "Dispersion/Ejecta/Source", "file");
                      set_entry(h, "Dispersion/Ejecta/File", root + "/ejecta/ejecta.h5");
                    },
-                   [](const std::string &root) {
+                   [](const std::string &root, const Parameters &) {
                      return existing({root + "/ejecta/ejecta.h5"});
                    }});
       s.push_back({"photometry", photometry::make_stage,
@@ -148,16 +168,18 @@ namespace cocoa::coupling
                              set_entry(h, "Photometry/Layer/Smallest lofted radius", v);
                          }
                    },
-                   [](const std::string &root) {
+                   [](const std::string &root, const Parameters &) {
                      return existing({root + "/dispersion/states.h5", root + "/dispersion/heights.csv",
                                       root + "/ejecta/ejecta_summary.json"});
                    }});
-      s.push_back({"report", make_report_stage, nullptr, [](const std::string &root) {
-                     std::vector<std::string> f;
-                     for (const char *n : {"wave", "floor", "dem", "ejecta", "dispersion", "photometry"})
-                       f.push_back(root + "/" + n + "/" + n + ".run.json");
-                     return existing(f);
-                   }});
+      s.push_back(
+        {"report", make_report_stage, nullptr, [](const std::string &root, const Parameters &p) {
+           std::vector<std::string> f;
+           for (const char *n : {"wave", "floor", "dem", "ejecta", "dispersion", "photometry"})
+             if (std::string(n) != "wave" || !floor_from_aggregate(p))
+               f.push_back(root + "/" + n + "/" + n + ".run.json");
+           return existing(f);
+         }});
       return s;
     }
 
@@ -436,6 +458,21 @@ namespace cocoa::coupling
             if (past_only)
               break; // --only: the later stages are left as they are
             const std::string sdir = dir + "/" + step.name;
+            if (step.needed && !step.needed(p))
+              {
+                if (step.name == only)
+                  throw InputError("--only " + only + ": the stage '" + only +
+                                   "' is not part of this run (Coupling/Floor/Source = aggregate: "
+                                   "the floor motion comes from the aggregate run).");
+                if (step.name == from)
+                  rerun_rest = true;
+                if (root)
+                  std::cout << "cocoa: stage " << step.name
+                            << " is not run: Coupling/Floor/Source = aggregate (the floor "
+                               "motion comes from "
+                            << p.get("Coupling/Floor/Aggregate/Run") << ")" << std::endl;
+                continue;
+              }
             if (root) // what a signal records (common/interrupt.h)
               set_interrupt_record(interrupted, JsonObject().add("stage", step.name).add("folder", sdir));
             stop_if_interrupted(comm, "the pipeline, before the stage " + step.name);
@@ -455,7 +492,7 @@ namespace cocoa::coupling
                 if (root)
                   try
                     {
-                      for (const auto &f : step.inputs(dir))
+                      for (const auto &f : step.inputs(dir, p))
                         {
                           if (fs::exists(f))
                             verify_file(f);

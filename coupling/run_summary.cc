@@ -49,10 +49,14 @@ namespace cocoa::coupling
   {
     const std::string es = root + "/ejecta/ejecta_summary.json";
     const auto        e  = flat(es);
-    const std::string ws = root + "/wave/wave_summary.json";
-    const auto        w  = flat(ws);
     const std::string fs = root + "/floor/floor_summary.json";
     const auto        f  = flat(fs);
+    // The floor motion from a DEM aggregate (Coupling/Floor/Source =
+    // aggregate): no wave stage ran; its numbers come from the floor stage.
+    const auto        src       = f.find("source");
+    const bool        aggregate = src != f.end() && src->second == "aggregate";
+    const std::string ws        = root + "/wave/wave_summary.json";
+    const auto        w         = aggregate ? std::map<std::string, std::string>() : flat(ws);
     const CsvTable    od(root + "/photometry/optical_depth.csv");
     const CsvTable    lc(root + "/photometry/lightcurve.csv");
     double            peak = 0, peak_day = NAN;
@@ -86,13 +90,17 @@ namespace cocoa::coupling
       .add("optical_depth_line_of_sight_disk", los_disk)
       .add("peak_brightening_mag", peak)
       .add("peak_brightening_days", peak_day)
-      .add("max_peak_vr_m_s", number(w, "max_peak_vr_m_s", ws))
-      .add("shaken_area_m2", number(w, "shaken_area_m2", ws))
-      .add("wave_end_time_s", number(w, "end_time_s", ws))
+      .add("max_peak_vr_m_s",
+           aggregate ? number(f, "max_peak_vr_m_s", fs) : number(w, "max_peak_vr_m_s", ws))
+      .add("shaken_area_m2", aggregate ? NAN : number(w, "shaken_area_m2", ws))
+      .add("wave_end_time_s",
+           aggregate ? number(f, "record_end_s", fs) : number(w, "end_time_s", ws))
       .add("n_bins", number(f, "n_bins", fs))
       .add("n_bins_dem", number(f, "n_bins_run", fs))
       .add("n_bins_truncated", number(f, "n_bins_truncated", fs))
       .add("n_macro_particles", number(e, "n_macro_particles", es));
+    if (aggregate)
+      j.add("floor_source", "aggregate").add("aggregate_run", f.at("aggregate_run"));
     return j.str();
   }
 

@@ -33,6 +33,10 @@ class Run(cocoapy.Run):
         super().__init__(root)
         self.system = cocoapy.read_json(os.path.join(root, "system.json"))
         self.summary = cocoapy.read_json(os.path.join(root, "report", "summary.json"))
+        # Coupling/Floor/Source = aggregate: the floor motion is a DEM
+        # aggregate's (no wave stage ran); its folder, else None.
+        floor = cocoapy.read_json(os.path.join(root, "floor", "floor_summary.json"))
+        self.aggregate = floor.get("aggregate_run") if floor.get("source") == "aggregate" else None
         self.observations = None
         if os.path.exists(self.path("photometry", "lightcurve_apertures.csv")):
             self.observations = obs.read_observations(OBSERVATIONS)
@@ -40,6 +44,12 @@ class Run(cocoapy.Run):
 
 def floor_caption(run):
     f = run.prm["floor"]
+    if run.aggregate:
+        return (f"Median of the radial velocity of the DEM aggregate's grains ({run.aggregate}) at most "
+                f"{f.get('Coupling/Floor/Aggregate/Receiver depth')} m deep whose theta falls in each band of "
+                f"{f.get('Coupling/Floor/Aggregate/Bin width')} deg (floor_bins.csv: n_receivers); main pulse bounded by stretches with "
+                f"|v| < {f.get('Coupling/Floor/Quiet fraction')} of its peak for {f.get('Coupling/Floor/Quiet duration')} s, "
+                f"sin^2 tapers of {f.get('Coupling/Floor/Taper')} s, rows every {f.get('Coupling/Floor/Table interval')} s")
     return (f"Median over azimuth of the radial velocity of the receivers at most {f.get('Coupling/Floor/Receiver depth')} m deep on each ring "
             f"(every {f.get('Coupling/Floor/Ring stride')} ring); main pulse bounded by stretches with |v| < {f.get('Coupling/Floor/Quiet fraction')} of its peak "
             f"for {f.get('Coupling/Floor/Quiet duration')} s, sin^2 tapers of {f.get('Coupling/Floor/Taper')} s, rows every {f.get('Coupling/Floor/Table interval')} s")
@@ -313,13 +323,15 @@ def fits_png(fits, png):
                    stdout=subprocess.DEVNULL)
 
 
-def figure_list(run):
-    """(file, title, caption, draw) for every figure of the report."""
+def wave_figures(run):
+    """The wave stage's figures (none when the floor motion is an aggregate's)."""
+    if run.aggregate:
+        return []
     wc = cp.wave_caption(run.path("wave"))
     w = run.prm["wave"]
     wave = run.path("wave")
     sj = run.system
-    figs = [
+    return [
         ("wave_cross_section.png", "Radial velocity on a cross-section",
          "Radial velocity on the plane through the centre, the impact point and the spin axis at the times "
          f"Wave/Receivers/Cross-section times = {w.get('Wave/Receivers/Cross-section times')} s; " + wc,
@@ -340,6 +352,12 @@ def figure_list(run):
         ("wave_surface_displacement.png", "Radial displacement over the surface",
          "Median over azimuth of the radial displacement of the surface receivers versus theta and time, and its peaks; " + wc,
          lambda p: surface_displacement(run, p)),
+    ]
+
+
+def figure_list(run):
+    """(file, title, caption, draw) for every figure of the report."""
+    figs = wave_figures(run) + [
         ("floor_pulses.png", "Floor pulses fed to the DEM",
          "Floor velocity and displacement of each theta bin's DEM table, in the wave's time; " + floor_caption(run),
          lambda p: floor_pulses(run, p)),
@@ -428,7 +446,8 @@ def write_html(run, figs, out_dir):
          f"LICIACube's view through the macro-particles: {fmt(s['optical_depth_line_of_sight_impacted'])} over the impacted hemisphere, "
          f"{fmt(s['optical_depth_line_of_sight_disk'])} over the disk"),
         ("Peak brightening", f"{s['peak_brightening_mag']:.3f} mag at +{s['peak_brightening_days']:.3g} d"),
-        ("Largest peak outward surface velocity", f"{s['max_peak_vr_m_s']:.3g} m/s"),
+        ("Largest peak outward surface velocity", f"{s['max_peak_vr_m_s']:.3g} m/s"
+         + (" (of the aggregate's receivers)" if run.aggregate else "")),
         ("Theta bins (DEM run / all; pulses cut by the record's end)", f"{int(s['n_bins_dem'])} / {int(s['n_bins'])}; {int(s['n_bins_truncated'])}"),
     ]
     timing = run.path("pipeline_timing.csv")
@@ -444,6 +463,9 @@ def write_html(run, figs, out_dir):
            f"<p>Results in <code>{e(os.path.abspath(run.root))}</code>. Every number and figure below was computed by this run; "
            "the parameters of each stage are in its folder (<code>&lt;stage&gt;/&lt;stage&gt;.parameters.prm</code>).</p>",
            "<h2>Summary</h2><table>"]
+    if run.aggregate:
+        rows.insert(0, ("Floor motion from", f"the DEM rubble-pile aggregate run {run.aggregate} "
+                        "(Coupling/Floor/Source = aggregate; no wave stage was run)"))
     out += [f"<tr><th>{e(k)}</th><td>{e(v)}</td></tr>" for k, v in rows]
     out.append("</table>")
     if times is not None:

@@ -3,6 +3,11 @@ cocoa_unit_test(NAME coupling_floor SOURCES test_floor.cc LIBS cocoa_coupling)
 cocoa_unit_test(NAME coupling_ejecta SOURCES test_ejecta.cc LIBS cocoa_coupling)
 cocoa_unit_test(NAME coupling_run_identity SOURCES test_run_identity.cc LIBS cocoa_coupling)
 cocoa_unit_test(NAME coupling_box_placement SOURCES test_box_placement.cc LIBS cocoa_coupling)
+# Issue 17, item 6: fixed-width theta bins of an aggregate's receivers, and
+# the refusal of aggregate runs with missing files or receivers or another
+# body, naming the file.
+cocoa_unit_test(NAME coupling_aggregate_source SOURCES test_aggregate_source.cc
+                LIBS cocoa_coupling)
 
 # The pipeline on a tiny configuration: skip/rerun logic, --from, --only,
 # resuming an interrupted run, bad input (about 2-3 minutes on 2 cores).
@@ -56,3 +61,8 @@ set_tests_properties(coupling.job_scripts PROPERTIES FIXTURES_REQUIRED tiny_pipe
 cocoa_script_test(NAME coupling.faults NP 2 LABELS long
   COMMAND ${COCOA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_faults.py)
 set_tests_properties(coupling.faults PROPERTIES FIXTURES_REQUIRED tiny_pipeline TIMEOUT 3600)
+# Issue 17, item 6: the tiny pipeline fed by a tiny DEM aggregate
+# (Coupling/Floor/Source = aggregate) instead of its wave stage.
+cocoa_script_test(NAME coupling.floor_aggregate NP 2
+  COMMAND ${COCOA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_floor_aggregate.py)
+set_tests_properties(coupling.floor_aggregate PROPERTIES TIMEOUT 600)

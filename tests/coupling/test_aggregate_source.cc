@@ -1,7 +1,7 @@
 // Coupling/Floor/Source = aggregate (issue 17, item 6): the fixed-width theta
-// bins of scattered receivers, and the checks of an aggregate run's folder
+// bins of scattered receivers, the checks of an aggregate run's folder
 // (missing files, missing receivers, another stage's file, another body),
-// each naming the file.
+// each naming the file, and the report's summary without a wave stage.
 #include "common/error.h"
 #include "common/hdf5_file.h"
 #include "common/json.h"
@@ -9,8 +9,10 @@
 #include "common/surface_receivers.h"
 #include "coupling/aggregate_source.h"
 #include "coupling/fixed_width_bins.h"
+#include "coupling/run_summary.h"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <filesystem>
@@ -188,4 +190,45 @@ TEST(AggregateSource, RefusesAnotherBodyNamingTheFileAndTheEntry)
   const AggregateRun hit(make_run("momentum", "dem", other));
   e = error_of([&] { check_aggregate_run(hit, body); });
   EXPECT_TRUE(has(e, "System/Projectile")) << e;
+}
+
+TEST(AggregateSource, SummaryTakesTheWaveNumbersFromTheFloor)
+{
+  // A run's folder with the files summary_json reads, the floor fed by an
+  // aggregate (no wave folder).
+  const std::string root = fs::absolute("aggregate_source_test/summary").string();
+  fs::remove_all(root);
+  for (const char *d : {"ejecta", "floor", "photometry"})
+    fs::create_directories(root + "/" + d);
+  write_file_atomically(root + "/ejecta/ejecta_summary.json",
+                        JsonObject()
+                          .add("lofted_mass_kg", 2.0)
+                          .add("fraction_above_escape", 0.5)
+                          .add("fraction_above_system_escape", 0.25)
+                          .add("escape_speed_m_s", 0.09)
+                          .add("n_macro_particles", 10.0)
+                          .str());
+  write_file_atomically(root + "/floor/floor_summary.json",
+                        JsonObject()
+                          .add("source", "aggregate")
+                          .add("aggregate_run", "/some/aggregate")
+                          .add("max_peak_vr_m_s", 0.078)
+                          .add("n_bins", 6.0)
+                          .add("n_bins_run", 5.0)
+                          .add("n_bins_truncated", 6.0)
+                          .add("record_end_s", 1.2)
+                          .str());
+  write_file_atomically(root + "/photometry/optical_depth.csv",
+                        "time_s,height_m,tau,transmission\n100,1,0.1,0.9\n200,1,0.3,0.7\n");
+  write_file_atomically(root + "/photometry/lightcurve.csv",
+                        "days_after_impact,delta_mag\n1,-0.5\n2,-0.1\n");
+  const std::string text = summary_json(root);
+  const auto        j    = nlohmann::json::parse(text);
+  EXPECT_DOUBLE_EQ(j["max_peak_vr_m_s"].get<double>(), 0.078);
+  EXPECT_DOUBLE_EQ(j["wave_end_time_s"].get<double>(), 1.2);
+  EXPECT_TRUE(j["shaken_area_m2"].is_null());
+  EXPECT_EQ(j["floor_source"].get<std::string>(), "aggregate");
+  EXPECT_EQ(j["aggregate_run"].get<std::string>(), "/some/aggregate");
+  EXPECT_DOUBLE_EQ(j["peak_brightening_mag"].get<double>(), -0.5);
+  EXPECT_NEAR(j["optical_depth_layer"].get<double>(), 0.234, 1e-12);
 }

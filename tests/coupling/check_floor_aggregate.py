@@ -12,7 +12,8 @@ coupling.floor_aggregate): the tiny pipeline fed by a tiny DEM aggregate
 3. the aggregate rerun with other content makes the floor stage out of
    date (its identity covers the aggregate's files), and it reruns;
 4. before any work, the pipeline refuses an aggregate run with missing
-   receivers, of another body, or a missing folder, naming the file.
+   receivers, of another body, a missing folder, or a band without a
+   grain, naming the file; --only wave is refused.
 The tiny aggregate's floor pulses (1 mm/s at most, cut by its 0.3 s record
 and held) launch no grain from the tiny DEM boxes, so the chain is not run
 past the DEM here (doc/cross_validation.md has a run to the light curve)."""
@@ -161,6 +162,12 @@ check(p.returncode != 0 and f"'{AGG}/system.json' was made for another body" in 
 p = pipeline(run=os.path.join(WORK, "missing"), ok=False)
 check(p.returncode != 0 and "does not exist" in p.stdout and started(p.stdout) == [],
       "a missing aggregate folder is refused")
+p = pipeline("--set", "Coupling/Floor/Aggregate/Bin width=1", ok=False)
+check(p.returncode != 0 and f"'{AGG}/surface_history.h5': no receiver at most {DEPTH} m deep has its theta in the bin" in p.stdout
+      and started(p.stdout) == [], "a band without a grain (1 deg bands) is refused before any work, naming the file")
+p = pipeline("--only", "wave", ok=False)
+check(p.returncode != 0 and "--only wave: the stage 'wave' is not part of this run" in p.stdout,
+      "--only wave is refused with the aggregate source")
 if failures:
     sys.exit("FAIL: " + "; ".join(failures))
 print("all floor-from-aggregate checks passed")

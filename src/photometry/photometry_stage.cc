@@ -300,10 +300,10 @@ namespace cocoa::photometry
       const double GMs = constants::G * (sys.didymos_mass + sys.dimorphos_mass);
       const double a   = sys.mutual_semi_major_axis;
       const double nm  = std::sqrt(GMs / (a * a * a));
-      CsvWriter    csv({"time_s", "distance_m", "phase_deg", "mean_tau_disk",
-                     "mean_transmission_disk", "mean_tau_impacted",
-                     "mean_transmission_impacted", "max_tau", "disk_pixels",
-                     "impacted_pixels", "pixel_scale_m"});
+      CsvWriter csv({"time_s", "distance_m", "phase_deg", "mean_tau_disk", "mean_transmission_disk",
+                     "mean_tau_impacted", "mean_transmission_impacted", "max_tau", "disk_pixels",
+                     "impacted_pixels", "pixel_scale_m", "sampling_error_tau_disk",
+                     "sampling_error_tau_impacted"});
       for (double t : s.sc_times)
         {
           const Snapshot *snap = st.find(st.early, t);
@@ -326,15 +326,16 @@ namespace cocoa::photometry
           const View v = render_view(cam, sun, bodies, n, g, *s.dust_phase, s.dust_albedo);
           csv.row({t, v.distance, v.phase_deg, v.mean_tau_disk, v.mean_transmission_disk,
                    v.mean_tau_impacted, v.mean_transmission_impacted, v.max_tau,
-                   double(v.disk_pixels), double(v.impacted_pixels), v.pixel_scale_m});
+                   double(v.disk_pixels), double(v.impacted_pixels), v.pixel_scale_m,
+                   v.sampling_error_tau_disk, v.sampling_error_tau_impacted});
           char buf[300];
           std::snprintf(buf, sizeof buf,
                         "  spacecraft at +%g s: %.1f km, phase %.1f deg, %zu grains; over "
                         "Dimorphos' disk <tau> = %.3g (<exp(-tau)> = %.3g), impacted "
-                        "hemisphere %.3g (%.3g)\n",
+                        "hemisphere %.3g (%.3g) +- %.2g (macro-particle sampling)\n",
                         t, v.distance / 1e3, v.phase_deg, g.r.size(), v.mean_tau_disk,
-                        v.mean_transmission_disk, v.mean_tau_impacted,
-                        v.mean_transmission_impacted);
+                        v.mean_transmission_disk, v.mean_tau_impacted, v.mean_transmission_impacted,
+                        v.sampling_error_tau_impacted);
           log << buf;
           for (const FitsImage *img : {&v.image, &v.tau})
             {

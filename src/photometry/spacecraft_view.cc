@@ -2,6 +2,7 @@
 
 #include "photometry/optically_thick_cells.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -14,9 +15,9 @@ namespace cocoa::photometry
     double
     hit(const Vec3 &o, const Vec3 &d, const Vec3 &c, double R)
     {
-      const Vec3   oc = o - c;
-      const double b  = dot(oc, d);
-      const double q  = dot(oc, oc) - R * R;
+      const Vec3   oc   = o - c;
+      const double b    = dot(oc, d);
+      const double q    = dot(oc, oc) - R * R;
       const double disc = b * b - q;
       if (disc < 0)
         return std::numeric_limits<double>::infinity();
@@ -42,16 +43,16 @@ namespace cocoa::photometry
     Vec3              u   = cam.up - dot(cam.up, f) * f;
     if (norm(u) < 1e-6)
       u = Vec3{0, 1, 0} - dot(Vec3{0, 1, 0}, f) * f;
-    u            = unit(u);
+    u                  = unit(u);
     const Vec3   r     = cross(f, u);
     const double delta = cam.field_of_view / N; // pixel size [rad]
     const double c     = 0.5 * N;
 
     View v;
-    v.image     = FitsImage(N, N);
-    v.tau       = FitsImage(N, N);
-    v.distance  = norm(bodies[0].centre - O);
-    v.phase_deg = dispersion::angle_between(sun, O - bodies[0].centre) * 180 / M_PI;
+    v.image         = FitsImage(N, N);
+    v.tau           = FitsImage(N, N);
+    v.distance      = norm(bodies[0].centre - O);
+    v.phase_deg     = dispersion::angle_between(sun, O - bodies[0].centre) * 180 / M_PI;
     v.pixel_scale_m = delta * v.distance;
     v.sun_right     = dot(sun, r);
     v.sun_up        = dot(sun, u);
@@ -60,13 +61,13 @@ namespace cocoa::photometry
     std::vector<double> t_hit(N * N), surf(N * N, 0.0);
     std::vector<int>    which(N * N, -1);
     std::vector<char>   impacted(N * N, 0);
-    auto ray = [&](double i, double j) {
+    auto                ray = [&](double i, double j) {
       return unit(f + ((i + 0.5 - c) * delta) * r + ((j + 0.5 - c) * delta) * u);
     };
     for (std::size_t j = 0; j < N; ++j)
       for (std::size_t i = 0; i < N; ++i)
         {
-          const Vec3 d = ray(i, j);
+          const Vec3 d    = ray(i, j);
           double     best = std::numeric_limits<double>::infinity();
           int        b    = -1;
           for (std::size_t k = 0; k < bodies.size(); ++k)
@@ -83,18 +84,21 @@ namespace cocoa::photometry
           which[px]            = b;
           if (b >= 0)
             {
-              const Vec3   P  = O + best * d;
-              const Vec3   nn = unit(P - bodies[b].centre);
+              const Vec3   P   = O + best * d;
+              const Vec3   nn  = unit(P - bodies[b].centre);
               const double mu0 = dot(nn, sun);
-              surf[px] = mu0 > 0 ? 1.5 * bodies[b].albedo * mu0 : 0.0;
-              impacted[px] = (b == 0 && dot(nn, impact_normal) > 0);
+              surf[px]         = mu0 > 0 ? 1.5 * bodies[b].albedo * mu0 : 0.0;
+              impacted[px]     = (b == 0 && dot(nn, impact_normal) > 0);
             }
         }
 
     // Deposit the grains (cloud-in-cell), only where they lie in front of
     // the first surface along the pixel's ray.
     std::vector<double> tau(N * N, 0.0), dust(N * N, 0.0);
-    const Body &dim = bodies[0];
+    const Body         &dim = bodies[0];
+    // Each grain's share of the disk's and the impacted hemisphere's tau
+    // sums (their sums and sums of squares): the sampling error below.
+    double cd_sum = 0, cd_sq = 0, ci_sum = 0, ci_sq = 0;
     for (std::size_t k = 0; k < g.r.size(); ++k)
       {
         const Vec3   d     = g.r[k] - O;
@@ -114,6 +118,7 @@ namespace cocoa::photometry
         const double bright = shadow ? 0.0 : dust_albedo * phase.value(alpha) * g.sigma[k];
         const int    i0 = int(std::floor(pi_)), j0 = int(std::floor(pj));
         const double fx = pi_ - i0, fy = pj - j0;
+        double       cd = 0, ci = 0;
         for (int dj = 0; dj < 2; ++dj)
           for (int di = 0; di < 2; ++di)
             {
@@ -127,16 +132,27 @@ namespace cocoa::photometry
               // Solid angle of the pixel (gnomonic: delta^2 cos^3 theta).
               const double x = (ii + 0.5 - c) * delta, y = (jj + 0.5 - c) * delta;
               const double omega = delta * delta / std::pow(1 + x * x + y * y, 1.5);
-              const double a = w / (dist * dist * omega);
+              const double a     = w / (dist * dist * omega);
               tau[px] += g.sigma_ext[k] * a;
               dust[px] += bright * a;
+              if (which[px] == 0)
+                {
+                  cd += g.sigma_ext[k] * a;
+                  ci += impacted[px] ? g.sigma_ext[k] * a : 0.0;
+                }
             }
+        cd_sum += cd, cd_sq += cd * cd, ci_sum += ci, ci_sq += ci * ci;
       }
+    const double n_grains  = double(g.r.size());
+    auto         bootstrap = [&](double sum, double sq, std::size_t pixels) {
+      return n_grains > 0 && pixels ? std::sqrt(std::max(0.0, sq - sum * sum / n_grains)) / pixels :
+                                              0.0;
+    };
 
     double st = 0, str = 0, si = 0, sit = 0;
     for (std::size_t px = 0; px < N * N; ++px)
       {
-        const double T = std::exp(-tau[px]);
+        const double T   = std::exp(-tau[px]);
         v.image.data[px] = float(surf[px] * T + dust[px] * slab_factor(tau[px]));
         v.tau.data[px]   = float(tau[px]);
         if (which[px] == 0)
@@ -158,6 +174,8 @@ namespace cocoa::photometry
         v.mean_tau_disk          = st / v.disk_pixels;
         v.mean_transmission_disk = str / v.disk_pixels;
       }
+    v.sampling_error_tau_disk     = bootstrap(cd_sum, cd_sq, v.disk_pixels);
+    v.sampling_error_tau_impacted = bootstrap(ci_sum, ci_sq, v.impacted_pixels);
     if (v.impacted_pixels)
       {
         v.mean_tau_impacted          = si / v.impacted_pixels;

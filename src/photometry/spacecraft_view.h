@@ -3,9 +3,9 @@
 // dimming the surface by the optical depth in front of it.
 #pragma once
 
+#include "dispersion/vec3.h"
 #include "photometry/fits_image.h"
 #include "photometry/phase_function.h"
-#include "dispersion/vec3.h"
 
 #include <vector>
 
@@ -40,11 +40,16 @@ namespace cocoa::photometry
   {
     FitsImage image{1, 1};       ///< I/F: surface dimmed by exp(-tau) plus dust
     FitsImage tau{1, 1};         ///< optical depth in front of the surface
-    double    distance = 0;      ///< camera to Dimorphos' centre [m]
-    double    phase_deg = 0;     ///< Sun-Dimorphos-camera angle
+    double    distance      = 0; ///< camera to Dimorphos' centre [m]
+    double    phase_deg     = 0; ///< Sun-Dimorphos-camera angle
     double    mean_tau_disk = 0, mean_transmission_disk = 0;
     double    mean_tau_impacted = 0, mean_transmission_impacted = 0;
     double    max_tau = 0;
+    /// Sampling (macro-particle) error of mean_tau_disk and
+    /// mean_tau_impacted: the bootstrap standard error over the grains,
+    /// sqrt(sum c_k^2 - (sum c_k)^2 / n) / pixels, c_k grain k's share of
+    /// the pixels' tau sum, n the grains rendered (doc/photometry.md).
+    double      sampling_error_tau_disk = 0, sampling_error_tau_impacted = 0;
     std::size_t disk_pixels = 0, impacted_pixels = 0;
     double      pixel_scale_m = 0; ///< at Dimorphos' distance
     /// Direction to the Sun projected on the image: components along the

@@ -121,3 +121,52 @@ TEST(SpacecraftView, BareLambertSphereAndDimmingByADustScreen)
   const View behind = render_view(cam, sun, bodies, Vec3{1, 0, 0}, g, iso, 0.0);
   EXPECT_EQ(behind.mean_tau_disk, 0.0);
 }
+
+TEST(SpacecraftView, SamplingErrorIsTheScatterOfRealisations)
+{
+  // The macro-particle sampling error of the mean tau (a bootstrap over
+  // the grains) against the scatter of 40 independent realisations of a
+  // sparse screen (2000 grains over 500 m, ~40 on the disk) of tau 0.7.
+  Camera cam;
+  cam.position      = {1e4, 0, 0};
+  cam.field_of_view = 0.03;
+  cam.pixels        = 64;
+  const Vec3              sun{1, 0, 0};
+  const std::vector<Body> bodies = {{Vec3{}, 84, 0.15}};
+  const IsotropicPhase    iso;
+  const int               n = 2000, runs = 40;
+  const double            side = 500, tau = 0.7;
+  double                  sum = 0, sq = 0, err = 0;
+  for (int k = 0; k < runs; ++k)
+    {
+      Grains       g;
+      RandomStream rng(11, k);
+      for (int i = 0; i < n; ++i)
+        {
+          g.r.push_back({1000, side * (rng.uniform() - 0.5), side * (rng.uniform() - 0.5)});
+          g.sigma.push_back(tau * side * side / n);
+          g.sigma_ext.push_back(tau * side * side / n);
+        }
+      const View v = render_view(cam, sun, bodies, Vec3{1, 0, 0}, g, iso, 0.0);
+      sum += v.mean_tau_disk;
+      sq += v.mean_tau_disk * v.mean_tau_disk;
+      err += v.sampling_error_tau_disk / runs;
+      EXPECT_GT(v.sampling_error_tau_impacted, 0);
+    }
+  const double mean    = sum / runs;
+  const double scatter = std::sqrt((sq - runs * mean * mean) / (runs - 1));
+  EXPECT_NEAR(mean, tau, 3 * scatter / std::sqrt(runs));
+  // The estimate of one realisation is the realisations' scatter (the
+  // scatter of 40 is known to about 11 %).
+  EXPECT_NEAR(err / scatter, 1.0, 0.3);
+  // A screen of identical grains at one point has no sampling error.
+  Grains same;
+  for (int i = 0; i < 100; ++i)
+    {
+      same.r.push_back({1000, 0.3, 0.2});
+      same.sigma.push_back(1.0);
+      same.sigma_ext.push_back(1.0);
+    }
+  EXPECT_NEAR(render_view(cam, sun, bodies, Vec3{1, 0, 0}, same, iso, 0.0).sampling_error_tau_disk,
+              0.0, 1e-9);
+}

@@ -5,11 +5,14 @@ add_library(cocoa_coupling STATIC
   collective_error.cc
   crater_zone.cc
   dem_bins_stage.cc
+  dem_ensemble.cc
   dem_launches.cc
+  dem_members.cc
   ejecta_builder.cc
   ejecta_cohesion.cc
   ejecta_crater.cc
   ejecta_stage.cc
+  ensemble_spread.cc
   fixed_width_bins.cc
   floor_pulse.cc
   floor_stage.cc

@@ -8,6 +8,7 @@
 #include "common/progress.h"
 #include "coupling/box_placement.h"
 #include "coupling/collective_error.h"
+#include "coupling/dem_members.h"
 #include "coupling/floor_stage.h"
 #include "coupling/parameter_tools.h"
 #include "coupling/run_identity.h"
@@ -34,6 +35,7 @@ namespace cocoa::coupling
       std::string floor_bins;
       double      flight_time = 0.5;
       bool        terminal    = false;
+      int         seeds       = 1; ///< boxes per bin (coupling/dem_members.h)
     };
 
     void
@@ -52,6 +54,7 @@ namespace cocoa::coupling
                      "Where each box's own messages go: its folder's dem.log (the terminal "
                      "gets one line per box and the progress of long boxes), or all to the "
                      "terminal.");
+      declare_seeds_per_bin(prm);
     }
 
     Settings
@@ -61,6 +64,7 @@ namespace cocoa::coupling
       s.floor_bins  = p.get(C + "Floor bins");
       s.flight_time = p.positive(C + "Flight time");
       s.terminal    = p.get(C + "Output") == "terminal";
+      s.seeds       = seeds_per_bin(p);
       return s;
     }
 
@@ -171,11 +175,14 @@ namespace cocoa::coupling
       return std::size_t(std::unique(v.begin(), v.end()) - v.begin());
     }
 
+    /// One box: member @c member of the ensemble of bin @c bin.
     struct Job
     {
       FloorBin    bin;
-      std::string table, dir;
+      std::string table, dir, name; ///< name: the box's folder name
       double      end_time = 0;
+      int         member   = 0;
+      long        seed     = 0; ///< DEM/Packing/Seed of the box
     };
 
     void
@@ -190,17 +197,22 @@ namespace cocoa::coupling
       const auto  table_dir = std::filesystem::path(s.floor_bins).parent_path();
       const double launch0    = p.get_double("DEM/Output/Launch height");
       const double ballistic0 = p.get_double("DEM/Output/Ballistic height");
+      const long       seed0      = p.get_integer("DEM/Packing/Seed");
       std::vector<Job> jobs;
       for (const auto &b : bins)
         if (b.run_dem)
-          {
-            Job j;
-            j.bin      = b;
-            j.table    = (table_dir / (b.name() + ".csv")).string();
-            j.dir      = ctx.output.directory() + "/" + b.name();
-            j.end_time = b.delay + (b.window_end - b.window_start) + s.flight_time;
-            jobs.push_back(j);
-          }
+          for (int k = 0; k < s.seeds; ++k)
+            {
+              Job j;
+              j.bin      = b;
+              j.table    = (table_dir / (b.name() + ".csv")).string();
+              j.name     = member_folder(b.name(), k);
+              j.dir      = ctx.output.directory() + "/" + j.name;
+              j.end_time = b.delay + (b.window_end - b.window_start) + s.flight_time;
+              j.member   = k;
+              j.seed     = member_seed(seed0, k);
+              jobs.push_back(j);
+            }
       // The box leaders spread over the nodes; threads per box from
       // DEM/Threads, OMP_NUM_THREADS, SLURM_CPUS_PER_TASK or the node's
       // cores shared by its leaders (coupling/box_placement.h).
@@ -232,10 +244,11 @@ namespace cocoa::coupling
           load[g] += jobs[i].end_time;
         }
       if (ctx.verbose)
-        std::cout << "dem: " << jobs.size() << " boxes (" << bins.size() - jobs.size()
+        std::cout << "dem: " << jobs.size() << " boxes (" << jobs.size() / s.seeds << " bins x "
+                  << s.seeds << " packing seed(s); " << bins.size() - jobs.size() / s.seeds
                   << " bins skipped by the floor stage) on " << groups << " group(s) of ranks "
-                  << "led by ranks " << rank_list(place.leader) << " on "
-                  << distinct(hosts) << " node(s), " << threads
+                  << "led by ranks " << rank_list(place.leader) << " on " << distinct(hosts)
+                  << " node(s), " << threads
                   << " thread(s) per box on rank 0's node; each box runs its floor table plus "
                   << s.flight_time << " s" << std::endl;
 
@@ -252,7 +265,7 @@ namespace cocoa::coupling
           const Job &j = jobs[i];
           try
             {
-              throw_if_interrupted("the dem stage, before the box " + j.bin.name());
+              throw_if_interrupted("the dem stage, before the box " + j.name);
               ParameterHandler h;
               declare_common(h, j.dir);
               dem::make_stage().declare(h);
@@ -270,6 +283,8 @@ namespace cocoa::coupling
               set_entry(h, "DEM/Output/Ballistic height", number_text(ballistic0 + dip));
               set_entry(h, "DEM/Packing/File", j.dir + "/packing.h5");
               set_entry(h, "DEM/Threads", std::to_string(threads));
+              if (j.member > 0) // (member 0 keeps the file's seed: the box of one member)
+                set_entry(h, "DEM/Packing/Seed", std::to_string(j.seed));
               const std::string text =
                 parameters_as_text(h) + "# input " + j.table + " " + hash_file(j.table) + "\n";
               // A box's identity: its physics, not its folder, its table's
@@ -283,8 +298,7 @@ namespace cocoa::coupling
                 {
                   skipped[i] = 1;
                   if (root)
-                    std::cout << "cocoa: dem " << j.bin.name() << " is up to date, skipped"
-                              << std::endl;
+                    std::cout << "cocoa: dem " << j.name << " is up to date, skipped" << std::endl;
                   continue;
                 }
               const auto t0 = std::chrono::steady_clock::now();
@@ -293,9 +307,9 @@ namespace cocoa::coupling
                   char buf[300];
                   std::snprintf(buf, sizeof buf,
                                 "cocoa: dem %s starts (rank %d): floor table %.3f s, peak "
-                                "%.3g m/s, g = %.4g m/s^2, %.3g s simulated\n",
-                                j.bin.name().c_str(), rank, j.bin.window_end - j.bin.window_start,
-                                j.bin.peak_velocity, j.bin.gravity, j.end_time);
+                                "%.3g m/s, g = %.4g m/s^2, %.3g s simulated, packing seed %ld\n",
+                                j.name.c_str(), rank, j.bin.window_end - j.bin.window_start,
+                                j.bin.peak_velocity, j.bin.gravity, j.end_time, j.seed);
                   std::cout << buf << std::flush;
                 }
               const Parameters bp(h, p.origin());
@@ -305,7 +319,7 @@ namespace cocoa::coupling
               {
                 std::unique_ptr<BoxLog> capture;
                 if (root && !s.terminal)
-                  capture = std::make_unique<BoxLog>(out.path("dem.log"), "  " + j.bin.name() + ": ");
+                  capture = std::make_unique<BoxLog>(out.path("dem.log"), "  " + j.name + ": ");
                 RunContext bc{comm, bp, ctx.system, out, root};
                 box.run(bc);
               }
@@ -317,7 +331,7 @@ namespace cocoa::coupling
                   char           buf[300];
                   std::snprintf(buf, sizeof buf,
                                 "cocoa: dem %s done in %s: %.0f of %.0f grains launched\n",
-                                j.bin.name().c_str(), Progress::format_duration(wall[i]).c_str(),
+                                j.name.c_str(), Progress::format_duration(wall[i]).c_str(),
                                 l.number_attribute("n_launched"), l.number_attribute("n_grains"));
                   std::cout << buf << std::flush;
                 }
@@ -331,8 +345,7 @@ namespace cocoa::coupling
               // is the first rank's only: another box may have been making
               // its packing, which has no checkpoint).
               if (grank == 0 && dynamic_cast<const Interrupted *>(&e))
-                std::cout << "cocoa: dem " << jobs[i].bin.name() << ": " << e.what()
-                          << std::endl;
+                std::cout << "cocoa: dem " << jobs[i].name << ": " << e.what() << std::endl;
             }
         }
       MPI_Comm_free(&comm);
@@ -345,13 +358,15 @@ namespace cocoa::coupling
       if (ctx.verbose)
         {
           std::ofstream f; // written atomically below
-          std::string   csv = "theta_deg,end_time_s,wall_time_s,up_to_date,group\n";
+          std::string   csv =
+            "theta_deg,member,packing_seed,end_time_s,wall_time_s,up_to_date,group\n";
           double        sum = 0;
           for (std::size_t i = 0; i < jobs.size(); ++i)
             {
               char buf[200];
-              std::snprintf(buf, sizeof buf, "%.10g,%.10g,%.10g,%d,%d\n", jobs[i].bin.theta_deg,
-                            jobs[i].end_time, wall_all[i], int(skipped_all[i]), owner[i]);
+              std::snprintf(buf, sizeof buf, "%.10g,%d,%ld,%.10g,%.10g,%d,%d\n",
+                            jobs[i].bin.theta_deg, jobs[i].member, jobs[i].seed, jobs[i].end_time,
+                            wall_all[i], int(skipped_all[i]), owner[i]);
               csv += buf;
               sum += wall_all[i];
             }

@@ -76,10 +76,10 @@ namespace cocoa::coupling
           std::swap(perm[i - 1], perm[std::size_t(shuffle.uniform() * i)]);
         for (std::size_t i = nb; i > 1; --i)
           std::swap(strata[i - 1], strata[std::size_t(shuffle.uniform() * i)]);
-        const double c_lo = std::cos(in.lo_deg * constants::deg);
-        const double c_hi = std::cos(in.hi_deg * constants::deg);
-        const std::size_t first = e.size();
-        const double      s_lo  = std::clamp(in.min_radius, s.law.s_min, s.law.s_max);
+        const double        c_lo  = std::cos(in.lo_deg * constants::deg);
+        const double        c_hi  = std::cos(in.hi_deg * constants::deg);
+        const std::size_t   first = e.size();
+        const double        s_lo  = std::clamp(in.min_radius, s.law.s_min, s.law.s_max);
         std::vector<double> w(nb);
         for (std::size_t i = 0; i < nb; ++i)
           {
@@ -87,8 +87,10 @@ namespace cocoa::coupling
             const auto   j  = perm[i % nl];
             const double u  = (strata[i] + rng.uniform()) / nb;
             const double sz = s_lo * std::pow(s.law.s_max / s_lo, u);
-            const double mj = in.density * 4.0 / 3.0 * constants::pi * std::pow(l.radius[j], 3);
-            w[i]            = mj * s.law.mass_per_log_radius(sz);
+            double       mj = in.density * 4.0 / 3.0 * constants::pi * std::pow(l.radius[j], 3);
+            if (in.launch_scale && !in.launch_scale->empty())
+              mj *= (*in.launch_scale)[j];
+            w[i]             = mj * s.law.mass_per_log_radius(sz);
             const double ct  = c_lo + rng.uniform() * (c_hi - c_lo);
             const double th  = std::acos(std::clamp(ct, -1.0, 1.0));
             const double phi = 2 * constants::pi * rng.uniform();
@@ -97,10 +99,10 @@ namespace cocoa::coupling
             Vector       t1  = cross({{0, 0, 1}}, n);
             if (t1[0] * t1[0] + t1[1] * t1[1] + t1[2] * t1[2] < 1e-20)
               t1 = {{1, 0, 0}};
-            t1               = unit(t1);
-            const Vector t2  = cross(n, t1);
-            const double psi = 2 * constants::pi * rng.uniform();
-            const double cp = std::cos(psi), sp = std::sin(psi);
+            t1                = unit(t1);
+            const Vector  t2  = cross(n, t1);
+            const double  psi = 2 * constants::pi * rng.uniform();
+            const double  cp = std::cos(psi), sp = std::sin(psi);
             const Vector &vb = l.velocity[j];
             const double  vx = cp * vb[0] - sp * vb[1], vy = sp * vb[0] + cp * vb[1];
             Vector        v;

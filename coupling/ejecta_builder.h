@@ -17,9 +17,9 @@ namespace cocoa::coupling
   /// The regolith layer of PHYSICS.md section 4.
   struct RegolithLayer
   {
-    double thickness = 0.1;   ///< [m]
-    double density   = 3000;  ///< grain density [kg/m^3]
-    double porosity  = 0.5;   ///< [-]
+    double thickness = 0.1;  ///< [m]
+    double density   = 3000; ///< grain density [kg/m^3]
+    double porosity  = 0.5;  ///< [-]
     /// Regolith mass per area of surface [kg/m^2].
     double
     mass_per_area() const
@@ -30,26 +30,30 @@ namespace cocoa::coupling
 
   struct EjectaSettings
   {
-    std::size_t   n_particles = 4000; ///< target total of macro-particles
-    std::size_t   min_per_bin = 20;   ///< at least this many in a bin that lofts
+    std::size_t n_particles = 4000; ///< target total of macro-particles
+    std::size_t min_per_bin = 20;   ///< at least this many in a bin that lofts
     /// The regolith's size law (dN/ds) and radii.
-    dispersion::SizeLaw law = dispersion::SizeLaw::power_law(1e-6, 1e-2, -3.5);
-    std::uint64_t seed = 20220926;
-    bool          surface_rotation = true; ///< add the surface's rotational velocity
+    dispersion::SizeLaw law              = dispersion::SizeLaw::power_law(1e-6, 1e-2, -3.5);
+    std::uint64_t       seed             = 20220926;
+    bool                surface_rotation = true; ///< add the surface's rotational velocity
   };
 
   /// One bin's input: its band, its lofted mass and the DEM's launches.
   struct BinEjecta
   {
     double             lo_deg = 0, hi_deg = 0;
-    double             lofted_mass = 0;  ///< [kg]
-    double             time_offset = 0;  ///< wave time of the DEM's t = 0 [s]
-    double             density = 0;      ///< DEM grain density (for the launches' masses)
-    const DemLaunches *launches = nullptr;
+    double             lofted_mass = 0; ///< [kg]
+    double             time_offset = 0; ///< wave time of the DEM's t = 0 [s]
+    double             density     = 0; ///< DEM grain density (for the launches' masses)
+    const DemLaunches *launches    = nullptr;
     /// Smallest lofted radius (cohesion holds the smaller grains) [m]: the
     /// bin's sizes follow the law on [max(law.s_min, min_radius), law.s_max];
     /// lofted_mass is already the mass of those sizes.
     double min_radius = 0;
+    /// Per launch: a factor on its grain mass in the weights below (an
+    /// ensemble's members weighted 1/N, coupling/dem_ensemble.h); null or
+    /// empty: 1.
+    const std::vector<double> *launch_scale = nullptr;
   };
 
   /// Macro-particles in the ejecta.h5 layout (doc/exchange.md).
@@ -57,7 +61,7 @@ namespace cocoa::coupling
   {
     std::vector<double> mass, radius, launch_time;
     std::vector<Vector> position, velocity;
-    std::vector<double> bin; ///< index of the bin each came from (-1: crater ejecta)
+    std::vector<double> bin;        ///< index of the bin each came from (-1: crater ejecta)
     std::vector<double> population; ///< 0 lofted dust, 1 crater ejecta
 
     std::size_t
@@ -74,10 +78,10 @@ namespace cocoa::coupling
   /// over the band at a random azimuth, the launch velocity with the box's z
   /// along the outward normal and its x, y turned by a random angle about it
   /// (plus omega x r if surface_rotation), and the mass
-  ///   M_b w_i / sum_b w,   w_i = m_j s_i^4 dN/ds(s_i),
+  ///   M_b w_i / sum_b w,   w_i = m_j c_j s_i^4 dN/ds(s_i),
   /// so that the bin's mass is exactly M_b, split over launches as the DEM's
   /// launched mass and over sizes as the size law (mass per log s ~
-  /// s^4 dN/ds). The random numbers of particle i of bin b depend only on
+  /// s^4 dN/ds; c_j the launch_scale, 1 if none). The random numbers of particle i of bin b depend only on
   /// (seed, b, i).
   Ejecta
   build_ejecta(const std::vector<BinEjecta> &bins, const System &system, const EjectaSettings &s);

@@ -4,12 +4,15 @@
 #include "common/error.h"
 #include "common/hdf5_file.h"
 #include "common/json.h"
+#include "coupling/crater_zone.h"
+#include "coupling/dem_ensemble.h"
 #include "coupling/dem_launches.h"
+#include "coupling/dem_members.h"
 #include "coupling/ejecta_builder.h"
 #include "coupling/ejecta_cohesion.h"
-#include "coupling/crater_zone.h"
 #include "coupling/ejecta_crater.h"
 #include "coupling/floor_stage.h"
+#include "coupling/parameter_tools.h"
 
 #include <algorithm>
 #include <cmath>
@@ -31,6 +34,7 @@ namespace cocoa::coupling
       EjectaSettings ejecta;
       Cohesion       cohesion;
       CraterEjecta   crater;
+      int            seeds = 1; ///< DEM boxes per bin (coupling/dem_members.h)
     };
 
     /// Share of the band [lo, hi] deg (uniform in area) with theta < 90 deg:
@@ -99,6 +103,7 @@ namespace cocoa::coupling
                      "Half-angle of the ejecta cone about the impact site's normal (DART: "
                      "opening angle 125 +/- 10 deg, Li et al. 2023).");
       declare_crater_radius(prm); // launch points lie within the crater
+      declare_seeds_per_bin(prm); // the members to combine
       cocoa::declare(prm, K + "Seed", "20220927", Integer(0), "-",
                      "Seed of the crater ejecta's macro-particles.");
       cocoa::declare(prm, C + "Ejecta/Seed", "20220926", Integer(0), "-",
@@ -144,7 +149,18 @@ namespace cocoa::coupling
       s.crater.seed                = p.get_integer(K + "Seed");
       s.ejecta.seed             = p.get_integer(C + "Ejecta/Seed");
       s.ejecta.surface_rotation = p.get_bool(C + "Ejecta/Include surface rotation");
+      s.seeds                      = seeds_per_bin(p);
       return s;
+    }
+
+    /// a[k] / b[k] (0 where b[k] is 0).
+    std::vector<double>
+    ratios(const std::vector<double> &a, const std::vector<double> &b)
+    {
+      std::vector<double> r(a.size());
+      for (std::size_t k = 0; k < a.size(); ++k)
+        r[k] = b[k] > 0 ? a[k] / b[k] : 0.0;
+      return r;
     }
 
     void
@@ -157,7 +173,7 @@ namespace cocoa::coupling
       const System &      sys  = ctx.system;
       const auto          bins = read_floor_bins(s.floor_bins);
       const double        m_area = s.layer.mass_per_area();
-      std::vector<std::unique_ptr<DemLaunches>> launches(bins.size());
+      std::vector<std::unique_ptr<EnsembleLaunches>> launches(bins.size());
       std::vector<BinEjecta> in(bins.size());
       CsvWriter lofting({"theta_deg", "area_m2", "regolith_mass_kg", "ran_dem", "n_grains",
                          "n_glued", "n_launched", "fraction_lofted", "lofted_mass_kg",
@@ -174,6 +190,13 @@ namespace cocoa::coupling
       double excavated = 0; // regolith inside the crater [kg]
       double total_hemisphere = 0, held = 0, s_c_hemisphere = 0; // [kg], [kg], [kg m]
       std::size_t n_run = 0;
+      // Each member's whole-body numbers (exact per member: no dispersion
+      // needed): lofted mass, over the impacted hemisphere, above escape.
+      const std::size_t   N = std::size_t(s.seeds);
+      std::vector<double> member_total(N, 0.0), member_hemisphere(N, 0.0), member_above(N, 0.0),
+        member_above_sys(N, 0.0);
+      CsvWriter members({"theta_deg", "member", "n_launched", "fraction_lofted", "lofted_mass_kg",
+                         "speed_p50_m_s", "fraction_above_escape", "fraction_above_system_escape"});
       for (std::size_t b = 0; b < bins.size(); ++b)
         {
           const FloorBin &fb = bins[b];
@@ -194,11 +217,20 @@ namespace cocoa::coupling
           ++n_run;
           shaken_regolith += M_reg;
           const std::string dir = s.dem_directory + "/" + fb.name();
-          launches[b] = std::make_unique<DemLaunches>(DemLaunches::read(dir + "/launches.h5"));
-          const DemBed           bed = DemBed::read(dir + "/final_state.h5");
-          const LaunchStatistics st  = launch_statistics(*launches[b], bed, sys.escape_speed(),
-                                                        sys.system_escape_speed(),
-                                                        0.01 * fb.peak_velocity, fb.final_velocity);
+          std::vector<DemLaunches>      member_launches;
+          std::vector<LaunchStatistics> member_stats;
+          for (std::size_t k = 0; k < N; ++k)
+            {
+              const std::string d = s.dem_directory + "/" + member_folder(fb.name(), int(k));
+              member_launches.push_back(DemLaunches::read(d + "/launches.h5"));
+              member_stats.push_back(launch_statistics(
+                member_launches.back(), DemBed::read(d + "/final_state.h5"), sys.escape_speed(),
+                sys.system_escape_speed(), 0.01 * fb.peak_velocity, fb.final_velocity));
+            }
+          launches[b] = std::make_unique<EnsembleLaunches>(
+            combine_members(std::move(member_launches), member_stats, sys.escape_speed(),
+                            sys.system_escape_speed()));
+          const LaunchStatistics &st = launches[b]->statistics;
           if (std::abs(st.density / s.layer.density - 1) > 1e-6)
             throw InputError("The DEM box of '" + dir + "' has grains of density " +
                              std::to_string(st.density) + " kg/m^3, the regolith (Coupling/"
@@ -211,8 +243,21 @@ namespace cocoa::coupling
           const double f_free   = s.ejecta.law.mass_fraction_above(s_c);
           const double M_lofted = st.fraction * M_reg * f_free;
           const double share    = impacted_share(fb.lo_deg, fb.hi_deg);
-          in[b] = {fb.lo_deg, fb.hi_deg, M_lofted, fb.window_start - fb.delay, st.density,
-                   launches[b].get(), s_c};
+          in[b]                 = {fb.lo_deg,  fb.hi_deg,
+                                   M_lofted,   fb.window_start - fb.delay,
+                                   st.density, &launches[b]->launches,
+                                   s_c,        &launches[b]->launch_scale};
+          for (std::size_t k = 0; k < N; ++k)
+            {
+              const LaunchStatistics &m  = member_stats[k];
+              const double            Mk = m.fraction * M_reg * f_free;
+              member_total[k] += Mk;
+              member_hemisphere[k] += share * Mk;
+              member_above[k] += m.fraction_above_escape * Mk;
+              member_above_sys[k] += m.fraction_above_system_escape * Mk;
+              members.row({fb.theta_deg, double(k), double(m.n_launched), m.fraction, Mk,
+                           m.speed_p50, m.fraction_above_escape, m.fraction_above_system_escape});
+            }
           total += M_lofted;
           held += st.fraction * M_reg * (1 - f_free);
           total_hemisphere += share * M_lofted;
@@ -220,13 +265,16 @@ namespace cocoa::coupling
           above += st.fraction_above_escape * M_lofted;
           above_sys += st.fraction_above_system_escape * M_lofted;
           max_unrecorded = std::max(max_unrecorded, st.unrecorded_rising_fraction);
-          for (std::size_t j = 0; j < launches[b]->size(); ++j)
+          const EnsembleLaunches &ens = *launches[b];
+          for (std::size_t j = 0; j < ens.launches.size(); ++j)
             {
-              const auto & v = launches[b]->velocity[j];
+              const auto  &v  = ens.launches.velocity[j];
               const double sp = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-              const double m  = st.density * 4.0 / 3.0 * M_PI * std::pow(launches[b]->radius[j], 3);
-              const int    k  = int(std::floor(nh * std::log(sp / h_lo) / std::log(h_hi / h_lo)));
-              hist[std::clamp(k, 0, nh - 1)] += M_lofted * m / st.launched_mass;
+              double       m  = st.density * 4.0 / 3.0 * M_PI * std::pow(ens.launches.radius[j], 3);
+              if (!ens.launch_scale.empty())
+                m *= ens.launch_scale[j];
+              const int k = int(std::floor(nh * std::log(sp / h_lo) / std::log(h_hi / h_lo)));
+              hist[std::clamp(k, 0, nh - 1)] += M_lofted * m / ens.weight_total;
             }
           lofting.row({fb.theta_deg, fb.area_m2, M_reg, 1, double(st.n_grains), double(st.n_glued),
                        double(st.n_launched), st.fraction, M_lofted, st.speed_p10, st.speed_p50,
@@ -243,8 +291,17 @@ namespace cocoa::coupling
                         M_lofted, M_reg, st.speed_p50, st.speed_p10, st.speed_p90, st.elevation_p50,
                         s_c, 100 * (1 - f_free));
           log << buf;
+          if (N > 1)
+            {
+              std::string line = "ejecta: theta " + number_text(fb.theta_deg) + " deg, the " +
+                                 std::to_string(N) + " members' lofted fractions:";
+              for (const auto &m : member_stats)
+                line += " " + number_text(m.fraction);
+              log << line << " (mean " << st.fraction << ")\n";
+            }
         }
       lofting.write(ctx.output.file("lofting.csv"));
+      members.write(ctx.output.file("lofting_members.csv"));
       CsvWriter dist({"speed_low_m_s", "speed_high_m_s", "mass_kg", "mass_fraction"});
       for (int k = 0; k < nh; ++k)
         dist.row({h_lo * std::pow(h_hi / h_lo, double(k) / nh),
@@ -317,7 +374,8 @@ namespace cocoa::coupling
       j.add("lofted_mass_kg", total)
         .add("fraction_above_escape", above / total)
         .add("fraction_above_system_escape", above_sys / total)
-        .add("fractions_are", "of the lofted mass, by the DEM's launch speed relative to the surface")
+        .add("fractions_are",
+             "of the lofted mass, by the DEM's launch speed relative to the surface")
         .add("escape_speed_m_s", sys.escape_speed())
         .add("system_escape_speed_m_s", sys.system_escape_speed())
         .add("regolith_mass_of_dem_bins_kg", shaken_regolith)
@@ -346,7 +404,15 @@ namespace cocoa::coupling
         .add("grain_radius_max_m", s.ejecta.law.s_max)
         .add("size_law", s.ejecta.law.describe())
         .add("size_index", s.ejecta.law.q_low)
-        .add("grain_density_kg_m3", s.layer.density);
+        .add("grain_density_kg_m3", s.layer.density)
+        .add("n_seeds_per_bin", double(N))
+        .add("member_lofted_mass_kg", member_total)
+        .add("member_lofted_mass_impacted_hemisphere_kg", member_hemisphere)
+        .add("member_fraction_above_escape", ratios(member_above, member_total))
+        .add("member_fraction_above_system_escape", ratios(member_above_sys, member_total))
+        .add("members_are", "DEM boxes per bin with packing seeds DEM/Packing/Seed + k (k = 0 "
+                            "... N-1); the lofted masses above are the mean over the members, "
+                            "each member's launches weighted 1/N");
       write_file_atomically(ctx.output.file("ejecta_summary.json"), j.str());
       char buf[400];
       std::snprintf(buf, sizeof buf,

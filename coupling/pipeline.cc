@@ -15,6 +15,7 @@
 #include "coupling/aggregate_source.h"
 #include "coupling/collective_error.h"
 #include "coupling/dem_bins_stage.h"
+#include "coupling/dem_members.h"
 #include "coupling/ejecta_stage.h"
 #include "coupling/floor_stage.h"
 #include "coupling/parameter_tools.h"
@@ -119,13 +120,14 @@ namespace cocoa::coupling
                      set_entry(h, "Coupling/Ejecta/Floor bins", root + "/floor/floor_bins.csv");
                      set_entry(h, "Coupling/Ejecta/DEM directory", root + "/dem");
                    },
-                   [](const std::string &root, const Parameters &) {
+                   [](const std::string &root, const Parameters &p) {
                      std::vector<std::string> f{root + "/floor/floor_bins.csv"};
                      if (fs::exists(f[0]))
                        for (const auto &b : read_floor_bins(f[0]))
                          if (b.run_dem)
-                           for (const char *n : {"/launches.h5", "/final_state.h5"})
-                             f.push_back(root + "/dem/" + b.name() + n);
+                           for (int k = 0; k < seeds_per_bin(p); ++k)
+                             for (const char *n : {"/launches.h5", "/final_state.h5"})
+                               f.push_back(root + "/dem/" + member_folder(b.name(), k) + n);
                      return existing(f);
                    }});
       s.push_back({"dispersion", dispersion::make_stage,

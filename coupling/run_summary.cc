@@ -3,6 +3,9 @@
 #include "common/csv.h"
 #include "common/error.h"
 #include "common/json.h"
+#include "coupling/ensemble_spread.h"
+
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <cstdio>
@@ -42,6 +45,106 @@ namespace cocoa::coupling
           return b[k] + (b[k + 1] - b[k]) * (x - a[k]) / (a[k + 1] - a[k]);
       return NAN;
     }
+
+    /// The line-of-sight optical depths' macro-particle sampling errors
+    /// (impacted, disk) at @p t of line_of_sight.csv under @p root (NaN if
+    /// the file or the columns are absent: an older photometry).
+    std::pair<double, double>
+    sampling_errors(const std::string &root, double t)
+    {
+      const std::string los = root + "/photometry/line_of_sight.csv";
+      if (!std::filesystem::exists(los))
+        return {NAN, NAN};
+      const CsvTable l(los);
+      if (!l.has("sampling_error_tau_impacted"))
+        return {NAN, NAN};
+      for (std::size_t k = 0; k < l.rows(); ++k)
+        if (std::abs(l.column("time_s")[k] - t) < 1e-6)
+          return {l.column("sampling_error_tau_impacted")[k],
+                  l.column("sampling_error_tau_disk")[k]};
+      return {NAN, NAN};
+    }
+
+    std::vector<double>
+    numbers(const nlohmann::ordered_json &j, const std::string &key, const std::string &path)
+    {
+      if (!j.contains(key) || !j[key].is_array())
+        throw InputError("'" + path + "' has no array '" + key + "'.");
+      return j[key].get<std::vector<double>>();
+    }
+
+    /// a[k] / b (b > 0), else NaN.
+    std::vector<double>
+    ratios_to(const std::vector<double> &a, double b)
+    {
+      std::vector<double> r;
+      for (double x : a)
+        r.push_back(b > 0 ? x / b : NAN);
+      return r;
+    }
+
+    /// The spread of the DEM-derived numbers over the members of an
+    /// ensemble of packing seeds (ejecta_summary.json's member_* arrays).
+    /// The lofted masses and fractions are each member's own; the later
+    /// stages ran once, on the ensemble, so the optical depths and the
+    /// brightening of member k are propagated from its lofted mass
+    /// (doc/dem.md, "Ensembles").
+    JsonObject
+    uncertainty(const std::string &es, const JsonObject &nominal, double los_err_imp,
+                double los_err_disk)
+    {
+      const auto   e  = read_json(es);
+      const auto  &v  = nominal.json();
+      const double L  = v["lofted_mass_kg"].get<double>();
+      const double H  = e["lofted_mass_impacted_hemisphere_kg"].get<double>();
+      const double C  = e["crater_ejecta_mass_kg"].get<double>();
+      const auto   Lk = numbers(e, "member_lofted_mass_kg", es);
+      const auto   rL = ratios_to(Lk, L);
+      const auto   rH = ratios_to(numbers(e, "member_lofted_mass_impacted_hemisphere_kg", es), H);
+      std::vector<double> rF, dm;
+      for (double x : Lk)
+        rF.push_back(L + C > 0 ? (x + C) / (L + C) : NAN);
+      const double peak = v["peak_brightening_mag"].get<double>();
+      for (double r : rF)
+        dm.push_back(scaled_brightening(peak, r));
+      const std::string exact = "each member's own (exact: no dispersion needed)";
+      const std::string by_mass =
+        "propagated: the ensemble's value times the member's lofted mass over the ensemble's";
+      JsonObject u;
+      u.add("n_seeds_per_bin", double(Lk.size()))
+        .add("spread_is", "std: sample standard deviation over the members (one packing seed "
+                          "per bin each, DEM/Packing/Seed + k), the spread of a single-seed "
+                          "run; the standard error of the value (the members' mean) is std / "
+                          "sqrt(n_seeds_per_bin)")
+        .add("lofted_mass_kg", spread_json(L, Lk, exact))
+        .add("fraction_above_escape",
+             spread_json(v["fraction_above_escape"].get<double>(),
+                         numbers(e, "member_fraction_above_escape", es), exact))
+        .add("fraction_above_system_escape",
+             spread_json(v["fraction_above_system_escape"].get<double>(),
+                         numbers(e, "member_fraction_above_system_escape", es), exact))
+        .add("optical_depth_layer",
+             spread_json(v["optical_depth_layer"].get<double>(),
+                         scaled(v["optical_depth_layer"].get<double>(), rH),
+                         by_mass + " over the impacted hemisphere (the layer's heights and sizes "
+                                   "those of the ensemble)"));
+      for (const char *w : {"impacted", "disk"})
+        {
+          const std::string k   = std::string("optical_depth_line_of_sight_") + w;
+          const double      tau = v[k].is_number() ? v[k].get<double>() : NAN;
+          u.add(k, spread_json(tau, scaled(tau, rL),
+                               by_mass + " (the grains' paths those of the ensemble's "
+                                         "macro-particles)"));
+        }
+      u.add("optical_depth_line_of_sight_impacted_sampling_error", los_err_imp)
+        .add("optical_depth_line_of_sight_disk_sampling_error", los_err_disk)
+        .add("peak_brightening_mag",
+             spread_json(peak, dm,
+                         "propagated: the dust's flux at the peak times (member's lofted mass "
+                         "+ crater ejecta mass) / (ensemble's + crater ejecta mass), i.e. flux "
+                         "proportional to dust mass at the ensemble's paths and sizes"));
+      return u;
+    }
   } // namespace
 
   std::string
@@ -60,12 +163,12 @@ namespace cocoa::coupling
     const CsvTable    od(root + "/photometry/optical_depth.csv");
     const CsvTable    lc(root + "/photometry/lightcurve.csv");
     double            peak = 0, peak_day = NAN;
-    const auto &      dm = lc.column("delta_mag");
-    const auto &      dd = lc.column("days_after_impact");
+    const auto       &dm = lc.column("delta_mag");
+    const auto       &dd = lc.column("days_after_impact");
     for (std::size_t k = 0; k < dm.size(); ++k)
       if (dm[k] < peak)
         peak = dm[k], peak_day = dd[k];
-    double los_imp = NAN, los_disk = NAN;
+    double            los_imp = NAN, los_disk = NAN;
     const std::string los = root + "/photometry/line_of_sight.csv";
     if (std::filesystem::exists(los))
       {
@@ -101,30 +204,70 @@ namespace cocoa::coupling
       .add("n_macro_particles", number(e, "n_macro_particles", es));
     if (aggregate)
       j.add("floor_source", "aggregate").add("aggregate_run", f.at("aggregate_run"));
+    // An ensemble of packing seeds per bin: the spread of its numbers (an
+    // ensemble of one keeps the summary's members as they were).
+    const auto seeds = e.find("n_seeds_per_bin");
+    if (seeds != e.end() && std::stod(seeds->second) > 1)
+      {
+        const auto err = sampling_errors(root, t_snap);
+        j.add("uncertainty", uncertainty(es, j, err.first, err.second));
+      }
     return j.str();
   }
 
   std::string
   summary_text(const std::string &path)
   {
-    const auto         m = flat(path);
-    auto               x = [&](const char *k) { return number(m, k, path); };
+    const auto m = flat(path);
+    auto       x = [&](const char *k) {
+      return number(m, k, path);
+    };
+    // "value" or "value +- std (N seeds)" with the ensemble's spread.
+    const auto   j     = read_json(path);
+    const bool   ens   = j.contains("uncertainty");
+    const double seeds = ens ? j["uncertainty"]["n_seeds_per_bin"].get<double>() : 1;
+    auto         pm    = [&](const char *k, const char *fmt, double scale) {
+      char v[64], d[96] = "";
+      std::snprintf(v, sizeof v, fmt, scale * x(k));
+      if (ens && j["uncertainty"].contains(k))
+        {
+          char sd[64];
+          std::snprintf(sd, sizeof sd, "%.2g", scale * j["uncertainty"][k]["std"].get<double>());
+          std::snprintf(d, sizeof d, " +- %s (%g seeds)", sd, seeds);
+        }
+      return std::string(v) + d;
+    };
+    const std::string root = std::filesystem::path(path).parent_path().parent_path().string();
+    const auto        err  = sampling_errors(root, x("snapshot_time_s"));
+    char              sampling[160] = "";
+    if (std::isfinite(err.first))
+      std::snprintf(sampling, sizeof sampling,
+                    "  %-32s +- %.2g impacted, +- %.2g disk (bootstrap over the macro-particles)\n",
+                    "line-of-sight sampling error", err.first, err.second);
     std::ostringstream os;
-    char               label[64], buf[700];
+    char               label[64], buf[900];
     std::snprintf(label, sizeof label, "optical depth at +%g s", x("snapshot_time_s"));
     std::snprintf(buf, sizeof buf,
-                  "  lofted mass                      %.4g kg\n"
-                  "  fraction above escape speed      %.3g %% (Dimorphos' %.3g m/s; "
-                  "%.3g %% above the binary's)\n"
-                  "  %-32s %.4g (layer model over the impacted "
-                  "hemisphere; LICIACube's view through the grains: %.4g impacted, %.4g disk)\n"
-                  "  peak brightening                 %.3f mag at +%.3g d\n",
-                  x("lofted_mass_kg"), 100 * x("fraction_above_escape"), x("escape_speed_m_s"),
-                  100 * x("fraction_above_system_escape"), label,
-                  x("optical_depth_layer"), x("optical_depth_line_of_sight_impacted"),
-                  x("optical_depth_line_of_sight_disk"), x("peak_brightening_mag"),
-                  x("peak_brightening_days"));
+                  "  lofted mass                      %s kg\n"
+                  "  fraction above escape speed      %s %% (Dimorphos' %.3g m/s; "
+                  "%s %% above the binary's)\n"
+                  "  %-32s %s (layer model over the impacted "
+                  "hemisphere; LICIACube's view through the grains: %s impacted, %s disk)\n"
+                  "%s"
+                  "  peak brightening                 %s mag at +%.3g d\n",
+                  pm("lofted_mass_kg", "%.4g", 1).c_str(),
+                  pm("fraction_above_escape", "%.3g", 100).c_str(), x("escape_speed_m_s"),
+                  pm("fraction_above_system_escape", "%.3g", 100).c_str(), label,
+                  pm("optical_depth_layer", "%.4g", 1).c_str(),
+                  pm("optical_depth_line_of_sight_impacted", "%.4g", 1).c_str(),
+                  pm("optical_depth_line_of_sight_disk", "%.4g", 1).c_str(), sampling,
+                  pm("peak_brightening_mag", "%.3f", 1).c_str(), x("peak_brightening_days"));
     os << buf;
+    if (ens)
+      os << "  (spread over the DEM's packing seeds: the sample standard deviation of the "
+            "members; the optical depths and the brightening propagated from each member's "
+            "lofted mass, the later stages run once on the ensemble: summary.json, "
+            "'uncertainty')\n";
     return os.str();
   }
 } // namespace cocoa::coupling

@@ -8,6 +8,7 @@ cocoa_unit_test(NAME coupling_box_placement SOURCES test_box_placement.cc LIBS c
 # body, naming the file.
 cocoa_unit_test(NAME coupling_aggregate_source SOURCES test_aggregate_source.cc
                 LIBS cocoa_coupling)
+cocoa_unit_test(NAME coupling_ensemble SOURCES test_ensemble.cc LIBS cocoa_coupling)
 
 # The pipeline on a tiny configuration: skip/rerun logic, --from, --only,
 # resuming an interrupted run, bad input (about 2-3 minutes on 2 cores).
@@ -48,6 +49,12 @@ set_tests_properties(coupling.collective_error PROPERTIES LABELS "quick;unit"
 cocoa_script_test(NAME coupling.integrity NP 2
   COMMAND ${COCOA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_integrity.py)
 set_tests_properties(coupling.integrity PROPERTIES FIXTURES_REQUIRED tiny_pipeline TIMEOUT 600)
+# Several DEM boxes per bin (packing seeds): members differ, the ensemble's
+# lofted mass is their mean, a lost member reruns alone, 1 seed per bin is
+# the fixture's summary (doc/dem.md, "Ensembles").
+cocoa_script_test(NAME coupling.ensemble NP 2
+  COMMAND ${COCOA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_ensemble.py)
+set_tests_properties(coupling.ensemble PROPERTIES FIXTURES_REQUIRED tiny_pipeline TIMEOUT 600)
 # SIGTERM in a DEM box and in the wave stage, then resume (doc/cluster.md).
 cocoa_script_test(NAME coupling.signals NP 2
   COMMAND ${COCOA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_signals.py)

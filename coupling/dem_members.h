@@ -1,0 +1,32 @@
+// Several DEM boxes per theta bin (an ensemble over packing seeds): the
+// entry Coupling/DEM/Seeds per bin, each member's packing seed and folder.
+// The dem stage runs the members, the ejecta stage combines them
+// (coupling/dem_ensemble.h, doc/dem.md "Ensembles").
+#pragma once
+
+#include "common/parameters.h"
+
+#include <string>
+
+namespace cocoa::coupling
+{
+  /// Declare Coupling/DEM/Seeds per bin (the dem and the ejecta stage both
+  /// declare it through this function: one entry, one default, one doc).
+  void
+  declare_seeds_per_bin(ParameterHandler &prm);
+
+  /// The number of members per bin (>= 1; InputError naming the entry
+  /// otherwise).
+  int
+  seeds_per_bin(const Parameters &p);
+
+  /// Packing seed of member @p k (0-based) of a bin: base + k, so member 0
+  /// is the single box of an ensemble of one (DEM/Packing/Seed unchanged).
+  long
+  member_seed(long base, int k);
+
+  /// Folder name of member @p k of the bin named @p bin: the bin's own name
+  /// for member 0 (the box of an ensemble of one), bin + "_member" + k else.
+  std::string
+  member_folder(const std::string &bin, int k);
+} // namespace cocoa::coupling

@@ -295,9 +295,14 @@ namespace cocoa::coupling
             {
               std::string line = "ejecta: theta " + number_text(fb.theta_deg) + " deg, the " +
                                  std::to_string(N) + " members' lofted fractions:";
+              char f[32];
               for (const auto &m : member_stats)
-                line += " " + number_text(m.fraction);
-              log << line << " (mean " << st.fraction << ")\n";
+                {
+                  std::snprintf(f, sizeof f, " %.4g", m.fraction);
+                  line += f;
+                }
+              std::snprintf(f, sizeof f, " (mean %.4g)\n", st.fraction);
+              log << line << f;
             }
         }
       lofting.write(ctx.output.file("lofting.csv"));

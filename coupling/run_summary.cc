@@ -222,20 +222,20 @@ namespace cocoa::coupling
     auto       x = [&](const char *k) {
       return number(m, k, path);
     };
-    // "value" or "value +- std (N seeds)" with the ensemble's spread.
+    // "value unit" or "value +- std unit (N seeds)" with the ensemble's spread.
     const auto   j     = read_json(path);
     const bool   ens   = j.contains("uncertainty");
     const double seeds = ens ? j["uncertainty"]["n_seeds_per_bin"].get<double>() : 1;
-    auto         pm    = [&](const char *k, const char *fmt, double scale) {
-      char v[64], d[96] = "";
+    auto         pm = [&](const char *k, const char *fmt, double scale, const std::string &unit) {
+      char v[64], sd[64] = "", n[32] = "";
       std::snprintf(v, sizeof v, fmt, scale * x(k));
       if (ens && j["uncertainty"].contains(k))
         {
-          char sd[64];
-          std::snprintf(sd, sizeof sd, "%.2g", scale * j["uncertainty"][k]["std"].get<double>());
-          std::snprintf(d, sizeof d, " +- %s (%g seeds)", sd, seeds);
+          std::snprintf(sd, sizeof sd, " +- %.2g",
+                                scale * j["uncertainty"][k]["std"].get<double>());
+          std::snprintf(n, sizeof n, " (%g seeds)", seeds);
         }
-      return std::string(v) + d;
+      return std::string(v) + sd + unit + n;
     };
     const std::string root = std::filesystem::path(path).parent_path().parent_path().string();
     const auto        err  = sampling_errors(root, x("snapshot_time_s"));
@@ -248,21 +248,34 @@ namespace cocoa::coupling
     char               label[64], buf[900];
     std::snprintf(label, sizeof label, "optical depth at +%g s", x("snapshot_time_s"));
     std::snprintf(buf, sizeof buf,
-                  "  lofted mass                      %s kg\n"
-                  "  fraction above escape speed      %s %% (Dimorphos' %.3g m/s; "
-                  "%s %% above the binary's)\n"
+                  "  lofted mass                      %s\n"
+                  "  fraction above escape speed      %s (Dimorphos' %.3g m/s; "
+                  "%s above the binary's)\n"
                   "  %-32s %s (layer model over the impacted "
                   "hemisphere; LICIACube's view through the grains: %s impacted, %s disk)\n"
                   "%s"
-                  "  peak brightening                 %s mag at +%.3g d\n",
-                  pm("lofted_mass_kg", "%.4g", 1).c_str(),
-                  pm("fraction_above_escape", "%.3g", 100).c_str(), x("escape_speed_m_s"),
-                  pm("fraction_above_system_escape", "%.3g", 100).c_str(), label,
-                  pm("optical_depth_layer", "%.4g", 1).c_str(),
-                  pm("optical_depth_line_of_sight_impacted", "%.4g", 1).c_str(),
-                  pm("optical_depth_line_of_sight_disk", "%.4g", 1).c_str(), sampling,
-                  pm("peak_brightening_mag", "%.3f", 1).c_str(), x("peak_brightening_days"));
+                  "  peak brightening                 %s at +%.3g d\n",
+                  pm("lofted_mass_kg", "%.4g", 1, " kg").c_str(),
+                  pm("fraction_above_escape", "%.3g", 100, " %").c_str(), x("escape_speed_m_s"),
+                  pm("fraction_above_system_escape", "%.3g", 100, " %").c_str(), label,
+                  pm("optical_depth_layer", "%.4g", 1, "").c_str(),
+                  pm("optical_depth_line_of_sight_impacted", "%.4g", 1, "").c_str(),
+                  pm("optical_depth_line_of_sight_disk", "%.4g", 1, "").c_str(), sampling,
+                  pm("peak_brightening_mag", "%.3f", 1, " mag").c_str(),
+                  x("peak_brightening_days"));
     os << buf;
+    const char *los = "optical_depth_line_of_sight_impacted";
+    if (ens && std::isfinite(err.first) && j["uncertainty"][los]["std"].is_number() &&
+        err.first > j["uncertainty"][los]["std"].get<double>())
+      {
+        const double r = err.first / j["uncertainty"][los]["std"].get<double>();
+        std::snprintf(buf, sizeof buf,
+                      "  (the line-of-sight sampling error is %.2g times the seeds' spread: "
+                      "about %.2g times as many macro-particles, Coupling/Ejecta/Number of "
+                      "macro-particles, would bring it below)\n",
+                      r, r * r);
+        os << buf;
+      }
     if (ens)
       os << "  (spread over the DEM's packing seeds: the sample standard deviation of the "
             "members; the optical depths and the brightening propagated from each member's "

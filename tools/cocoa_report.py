@@ -436,16 +436,44 @@ def fmt(x, spec=".4g"):
     return "not computed" if x is None else format(x, spec)
 
 
+def spread(s, key, spec=".4g", scale=1):
+    """A DEM-derived number of summary.json as 'value +- std (N seeds)' when
+    the run has an ensemble of packing seeds per bin, else 'value'."""
+    v = s[key]
+    text = fmt(None if v is None else scale * v, spec)
+    u = s.get("uncertainty")
+    if u and key in u and u[key]["std"] is not None:
+        text += f" \u00b1 {scale * u[key]['std']:.2g} ({int(u['n_seeds_per_bin'])} seeds)"
+    return text
+
+
+def sampling_error(run):
+    """The line-of-sight optical depths' macro-particle sampling errors at
+    the summary's snapshot time (photometry/line_of_sight.csv), or None."""
+    path = run.path("photometry", "line_of_sight.csv")
+    if not os.path.exists(path):
+        return None
+    los = read_csv(path)
+    if "sampling_error_tau_impacted" not in los:
+        return None
+    k = np.flatnonzero(np.abs(los["time_s"] - run.summary["snapshot_time_s"]) < 1e-6)
+    if not len(k):
+        return None
+    return los["sampling_error_tau_impacted"][k[0]], los["sampling_error_tau_disk"][k[0]]
+
+
 def write_html(run, figs, out_dir):
     s = run.summary
+    err = sampling_error(run)
     rows = [
-        ("Lofted mass", f"{s['lofted_mass_kg']:.4g} kg"),
-        ("Fraction above Dimorphos' escape speed", f"{100 * s['fraction_above_escape']:.3g} % (v_esc = {s['escape_speed_m_s']:.3g} m/s)"),
-        ("Fraction above the binary's escape speed", f"{100 * s['fraction_above_system_escape']:.3g} %"),
-        (f"Optical depth at +{s['snapshot_time_s']:g} s", f"{s['optical_depth_layer']:.4g} (layer model; transmission {s['transmission_layer']:.3g}); "
-         f"LICIACube's view through the macro-particles: {fmt(s['optical_depth_line_of_sight_impacted'])} over the impacted hemisphere, "
-         f"{fmt(s['optical_depth_line_of_sight_disk'])} over the disk"),
-        ("Peak brightening", f"{s['peak_brightening_mag']:.3f} mag at +{s['peak_brightening_days']:.3g} d"),
+        ("Lofted mass", f"{spread(s, 'lofted_mass_kg')} kg"),
+        ("Fraction above Dimorphos' escape speed", f"{spread(s, 'fraction_above_escape', '.3g', 100)} % (v_esc = {s['escape_speed_m_s']:.3g} m/s)"),
+        ("Fraction above the binary's escape speed", f"{spread(s, 'fraction_above_system_escape', '.3g', 100)} %"),
+        (f"Optical depth at +{s['snapshot_time_s']:g} s", f"{spread(s, 'optical_depth_layer')} (layer model; transmission {s['transmission_layer']:.3g}); "
+         f"LICIACube's view through the macro-particles: {spread(s, 'optical_depth_line_of_sight_impacted')} over the impacted hemisphere, "
+         f"{spread(s, 'optical_depth_line_of_sight_disk')} over the disk"
+         + (f"; their macro-particle sampling error (bootstrap over the macro-particles) \u00b1 {err[0]:.2g} and \u00b1 {err[1]:.2g}" if err else "")),
+        ("Peak brightening", f"{spread(s, 'peak_brightening_mag', '.3f')} mag at +{s['peak_brightening_days']:.3g} d"),
         ("Largest peak outward surface velocity", f"{s['max_peak_vr_m_s']:.3g} m/s"
          + (" (of the aggregate's receivers)" if run.aggregate else "")),
         ("Theta bins (DEM run / all; pulses cut by the record's end)", f"{int(s['n_bins_dem'])} / {int(s['n_bins'])}; {int(s['n_bins_truncated'])}"),
@@ -468,6 +496,12 @@ def write_html(run, figs, out_dir):
                         "(Coupling/Floor/Source = aggregate; no wave stage was run)"))
     out += [f"<tr><th>{e(k)}</th><td>{e(v)}</td></tr>" for k, v in rows]
     out.append("</table>")
+    if s.get("uncertainty"):
+        u = s["uncertainty"]
+        out.append(f"<p>\u00b1: the spread over {int(u['n_seeds_per_bin'])} DEM boxes per bin with different packing seeds "
+                   "(sample standard deviation of the members; the value is the ensemble's, each member weighted 1/N). "
+                   "Lofted mass and fractions: each member's own; optical depths and brightening: propagated from each member's "
+                   "lofted mass (the dispersion and photometry ran once, on the ensemble; summary.json, 'uncertainty').</p>")
     if times is not None:
         out.append("<h3>Wall time of the stages (last run of each)</h3><table><tr><th>stage</th><th>wall time [s]</th></tr>")
         out += [f"<tr><td>{e(str(n))}</td><td>{t:.1f}</td></tr>" for n, t in zip(times["stage"], times["wall_time_s"])]

@@ -1,77 +1,14 @@
-// A small 3-vector for the DEM kernels (no deal.II in the hot code).
+// The DEM's use of the common 3-vector (common/vec3.h): the position-radius
+// record of the neighbour loops and the n x 3 layout of its HDF5 data sets.
 #pragma once
 
-#include <cmath>
+#include "common/vec3.h"
+
 #include <vector>
 
 namespace cocoa::dem
 {
-  struct Vec3
-  {
-    double x = 0, y = 0, z = 0;
-
-    Vec3 &
-    operator+=(const Vec3 &b)
-    {
-      x += b.x;
-      y += b.y;
-      z += b.z;
-      return *this;
-    }
-    Vec3 &
-    operator-=(const Vec3 &b)
-    {
-      x -= b.x;
-      y -= b.y;
-      z -= b.z;
-      return *this;
-    }
-    Vec3 &
-    operator*=(double s)
-    {
-      x *= s;
-      y *= s;
-      z *= s;
-      return *this;
-    }
-  };
-
-  inline Vec3
-  operator+(const Vec3 &a, const Vec3 &b)
-  {
-    return {a.x + b.x, a.y + b.y, a.z + b.z};
-  }
-  inline Vec3
-  operator-(const Vec3 &a, const Vec3 &b)
-  {
-    return {a.x - b.x, a.y - b.y, a.z - b.z};
-  }
-  inline Vec3
-  operator-(const Vec3 &a)
-  {
-    return {-a.x, -a.y, -a.z};
-  }
-  inline Vec3
-  operator*(double s, const Vec3 &a)
-  {
-    return {s * a.x, s * a.y, s * a.z};
-  }
-  inline double
-  dot(const Vec3 &a, const Vec3 &b)
-  {
-    return a.x * b.x + a.y * b.y + a.z * b.z;
-  }
-  inline Vec3
-  cross(const Vec3 &a, const Vec3 &b)
-  {
-    return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z,
-            a.x * b.y - a.y * b.x};
-  }
-  inline double
-  norm(const Vec3 &a)
-  {
-    return std::sqrt(dot(a, a));
-  }
+  using cocoa::Vec3;
 
   /// Position and radius side by side: what the neighbour loops read.
   struct PositionRadius

@@ -1,22 +1,16 @@
-// Counter-based random numbers: the draws of particle i depend only on the
-// seed and i, so a population is the same for any number of ranks or threads
-// and for any order of generation.
+// Counter-based random numbers on the common SplitMix64 core
+// (common/splitmix64.h): the draws of particle i depend only on the seed and
+// i, so a population is the same for any number of ranks or threads and for
+// any order of generation.
 #pragma once
+
+#include "common/splitmix64.h"
 
 #include <cstdint>
 
 namespace cocoa::dispersion
 {
-  /// SplitMix64 finaliser: a bijective mixing of 64 bits (Steele, Lea &
-  /// Flood 2014). Good enough for Monte Carlo sampling, not cryptographic.
-  inline std::uint64_t
-  mix64(std::uint64_t z)
-  {
-    z += 0x9e3779b97f4a7c15ULL;
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  }
+  using cocoa::mix64;
 
   /// The sequence of uniform numbers of one particle.
   class RandomStream

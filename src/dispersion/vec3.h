@@ -1,126 +1,21 @@
-// A 3-vector and a 3x3 matrix of doubles: the only linear algebra the
-// dispersion and photometry kernels need.
+// The 3x3 matrix of doubles the dispersion and photometry kernels need,
+// beside the common 3-vector (common/vec3.h).
 #pragma once
+
+#include "common/vec3.h"
 
 #include <array>
 #include <cmath>
 
 namespace cocoa::dispersion
 {
-  struct Vec3
-  {
-    double x = 0, y = 0, z = 0;
-
-    constexpr Vec3() = default;
-    constexpr Vec3(double x, double y, double z)
-      : x(x)
-      , y(y)
-      , z(z)
-    {}
-    explicit Vec3(const std::array<double, 3> &a)
-      : x(a[0])
-      , y(a[1])
-      , z(a[2])
-    {}
-
-    double &
-    operator[](int i)
-    {
-      return i == 0 ? x : (i == 1 ? y : z);
-    }
-    double
-    operator[](int i) const
-    {
-      return i == 0 ? x : (i == 1 ? y : z);
-    }
-    Vec3 &
-    operator+=(const Vec3 &b)
-    {
-      x += b.x;
-      y += b.y;
-      z += b.z;
-      return *this;
-    }
-    Vec3 &
-    operator-=(const Vec3 &b)
-    {
-      x -= b.x;
-      y -= b.y;
-      z -= b.z;
-      return *this;
-    }
-    Vec3 &
-    operator*=(double s)
-    {
-      x *= s;
-      y *= s;
-      z *= s;
-      return *this;
-    }
-  };
-
-  inline Vec3
-  operator+(Vec3 a, const Vec3 &b)
-  {
-    return a += b;
-  }
-  inline Vec3
-  operator-(Vec3 a, const Vec3 &b)
-  {
-    return a -= b;
-  }
-  inline Vec3
-  operator-(const Vec3 &a)
-  {
-    return {-a.x, -a.y, -a.z};
-  }
-  inline Vec3
-  operator*(double s, Vec3 a)
-  {
-    return a *= s;
-  }
-  inline Vec3
-  operator*(Vec3 a, double s)
-  {
-    return a *= s;
-  }
-  inline Vec3
-  operator/(Vec3 a, double s)
-  {
-    return a *= 1.0 / s;
-  }
-  inline double
-  dot(const Vec3 &a, const Vec3 &b)
-  {
-    return a.x * b.x + a.y * b.y + a.z * b.z;
-  }
-  inline Vec3
-  cross(const Vec3 &a, const Vec3 &b)
-  {
-    return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z,
-            a.x * b.y - a.y * b.x};
-  }
-  inline double
-  norm(const Vec3 &a)
-  {
-    return std::sqrt(dot(a, a));
-  }
-  inline Vec3
-  unit(const Vec3 &a)
-  {
-    return a / norm(a);
-  }
-  inline double
-  max_abs(const Vec3 &a)
-  {
-    return std::fmax(std::fabs(a.x), std::fmax(std::fabs(a.y), std::fabs(a.z)));
-  }
-  /// Angle between two vectors [rad], accurate for small and large angles.
-  inline double
-  angle_between(const Vec3 &a, const Vec3 &b)
-  {
-    return std::atan2(norm(cross(a, b)), dot(a, b));
-  }
+  using cocoa::angle_between;
+  using cocoa::cross;
+  using cocoa::dot;
+  using cocoa::max_abs;
+  using cocoa::norm;
+  using cocoa::unit;
+  using cocoa::Vec3;
 
   /// A 3x3 matrix, row-major. Rotations map body-frame vectors to another
   /// frame: v_other = R v_body.
@@ -139,8 +34,7 @@ namespace cocoa::dispersion
     Vec3
     operator*(const Vec3 &v) const
     {
-      return {a[0] * v.x + a[1] * v.y + a[2] * v.z,
-              a[3] * v.x + a[4] * v.y + a[5] * v.z,
+      return {a[0] * v.x + a[1] * v.y + a[2] * v.z, a[3] * v.x + a[4] * v.y + a[5] * v.z,
               a[6] * v.x + a[7] * v.y + a[8] * v.z};
     }
     Mat3

@@ -6,7 +6,11 @@
 
 #include <hdf5.h>
 
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <sstream>
+#include <vector>
 
 namespace cocoa
 {
@@ -60,11 +64,20 @@ namespace cocoa
     }
   } // namespace
 
+  // The file is built in memory (HDF5's core driver, no backing store) and
+  // written to disk in one piece by close(): HDF5 never meets a failed
+  // write. With the file on disk, a full disk failed H5Fclose's flush and
+  // left the file half closed, and HDF5's own clean-up at MPI_Finalize then
+  // crashed in H5F__close_cb (measured under a file-size limit); now such a
+  // failure is a RunError of close() naming the file, and nothing crashes.
   H5Writer::H5Writer(const std::string &path)
     : path(path)
   {
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-    file = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+    check(H5Pset_fapl_core(fapl, 1 << 20, 0), "selecting the in-memory driver");
+    file = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
+    H5Pclose(fapl);
     if (file < 0)
       throw RunError("Cannot create the HDF5 file '" + path + "'.");
     const Provenance p = provenance_now();
@@ -76,16 +89,53 @@ namespace cocoa
 
   H5Writer::~H5Writer()
   {
-    if (file >= 0)
-      H5Fclose(file);
+    // Without close(), as before: the file is written, errors ignored.
+    try
+      {
+        close();
+      }
+    catch (...)
+      {}
   }
 
   void
   H5Writer::close()
   {
-    if (file >= 0)
-      check(H5Fclose(file), "closing '" + path + "'");
-    file = -1;
+    if (file < 0)
+      return;
+    // The file's image, then the in-memory file closed (it writes nothing).
+    const hid_t f = file;
+    file          = -1;
+    std::vector<char> image;
+    herr_t            ok = H5Fflush(f, H5F_SCOPE_GLOBAL);
+    const ssize_t     n  = ok < 0 ? -1 : H5Fget_file_image(f, nullptr, 0);
+    if (n > 0)
+      {
+        image.resize(std::size_t(n));
+        if (H5Fget_file_image(f, image.data(), image.size()) != n)
+          ok = -1;
+      }
+    const herr_t closed = H5Fclose(f);
+    if (ok < 0 || n <= 0 || closed < 0)
+      throw RunError("HDF5 error: making the image of '" + path + "'");
+    // One write, checked: a full disk or a file-size limit is an error
+    // naming the file, and the partial file is removed.
+    std::FILE *out = std::fopen(path.c_str(), "wb");
+    if (!out)
+      throw RunError("Cannot create the HDF5 file '" + path + "': " + std::strerror(errno));
+    const bool written = std::fwrite(image.data(), 1, image.size(), out) == image.size();
+    int        error   = written ? 0 : errno;
+    if (std::fflush(out) != 0 && !error)
+      error = errno;
+    if (std::fclose(out) != 0 && !error)
+      error = errno;
+    if (!written || error)
+      {
+        std::remove(path.c_str());
+        throw RunError("Cannot write the HDF5 file '" + path + "' (" +
+                       std::to_string(image.size()) + " bytes): " +
+                       std::strerror(error ? error : EIO) + " (disk full or a file-size limit?)");
+      }
   }
 
   void

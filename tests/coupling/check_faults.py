@@ -8,20 +8,22 @@ the tiny pipeline's complete run (the coupling.pipeline fixture):
    heights.csv, lightcurve.csv and summary.json equal those of the
    uninterrupted run bit for bit (HDF5 datasets byte for byte, not
    attributes; CSV text; summary.json without its provenance:
-   tests/coupling/pipeline_harness.py);
+   tests/coupling/pipeline_harness.py); and kill -9 at a random moment
+   (seeds 1..M) of a 120 s wave stage with a checkpoint every simulated
+   second, then the same command: its surface_history.h5, cross_section.h5
+   and CSV files equal an uninterrupted wave's bit for bit;
 2. every exchange file a stage recorded, truncated at a random offset and
    with 200 bytes flipped at a random offset: the stage that reads it stops
    with exit code 2 and a message naming the file (never a crash: no exit
    code 4 and no signal);
-3. a full disk (a file-size limit, RLIMIT_FSIZE, with SIGXFSZ ignored so that
-   writes fail with EFBIG): the dispersion stage stops with a clear error,
-   exit code 3, and leaves no states.h5 and no temporary."""
+3. a full disk (a file-size limit, RLIMIT_FSIZE, in each rank, with SIGXFSZ
+   ignored so that writes fail with EFBIG): the dispersion stage stops with
+   a clear error, exit code 3, and leaves no states.h5 and no temporary."""
 import glob
 import json
 import os
 import random
 import re
-import resource
 import shutil
 import signal
 import subprocess
@@ -32,6 +34,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import pipeline_harness as h  # noqa: E402
 
 SEEDS = int(os.environ.get("COCOA_FAULT_SEEDS", "10"))
+WAVE_SEEDS = int(os.environ.get("COCOA_FAULT_WAVE_SEEDS", "5"))
 ARGS = ["--set", "Coupling/DEM/Flight time=2", "--set", "DEM/Checkpoint/Interval=0.05",
         "--set", "DEM/Checkpoint/At signal=false", "--set", "Pipeline/Make figures=false"]
 checks = h.Checks()
@@ -48,6 +51,17 @@ def copy(name):
 
 def run(out, *extra, **kw):
     return h.run(command(out, *extra), **kw)
+
+
+def run_fixture(out, *extra, **kw):
+    """The command of the fixture itself (the tiny pipeline's own parameters,
+    no ARGS): every stage of a copy of it is complete and up to date, so
+    that --only STAGE reads the earlier stages' files. (With ARGS, whose
+    longer boxes change the dem stage's identity, --only ejecta and later
+    stopped at 'the earlier stage dem is not complete and up to date' before
+    reading any file: the damage checks of the dem, ejecta and later files,
+    and the full-disk check, could not pass.)"""
+    return h.run(h.command(out, ["--set", "Pipeline/Make figures=false"], *extra), **kw)
 
 
 def differences(out, ref):
@@ -77,6 +91,39 @@ for seed in range(1, SEEDS + 1):
     expect(f"seed {seed}: kill -9 at {at:.1f} s, resumed: equal to the uninterrupted run", not bad,
            ", ".join(bad) + "\n" + log)
 
+# 1b. kill -9 at random moments of a longer wave stage (the tiny one steps
+# in 0.05 s, so that the kills above never land in it), with a periodic
+# checkpoint every simulated second, then the same command: the wave's
+# results equal an uninterrupted wave's bit for bit.
+WAVE = ["--only", "wave", "--set", "Wave/Time stepping/End time=120",
+        "--set", "Wave/Checkpoint/Interval=1"]
+wave_ref = copy("wave_reference")
+t0 = time.time()
+rc, log = run(wave_ref, *WAVE)
+wave_length = time.time() - t0
+expect("the uninterrupted wave completes", rc == 0, log)
+print(f"     uninterrupted wave: {wave_length:.1f} s")
+for seed in range(1, WAVE_SEEDS + 1):
+    out = copy("wave_kill")
+    at = random.Random(100 + seed).uniform(0.1, 0.9) * wave_length
+    p = subprocess.Popen(command(out, *WAVE), stdout=subprocess.DEVNULL,
+                         stderr=subprocess.DEVNULL, start_new_session=True)
+    time.sleep(at)
+    os.killpg(p.pid, signal.SIGKILL)
+    p.wait()
+    rc, log = run(out, *WAVE)
+    resumed = re.search(r"resuming from \S+ at step (\d+)", log)
+    bad = [] if rc == 0 else ["(the rerun failed)"]
+    if rc == 0:
+        bad += [n for n in ["surface_history.h5", "cross_section.h5"]
+                if not h.same_h5(os.path.join(out, "wave", n), os.path.join(wave_ref, "wave", n))]
+        bad += [n for n in ["energy.csv", "surface_summary.csv", "theta_bins.csv"]
+                if not h.same_text(os.path.join(out, "wave", n),
+                                   os.path.join(wave_ref, "wave", n))]
+    how = f"resumed at step {resumed.group(1)}" if resumed else "started again (no checkpoint yet)"
+    expect(f"wave seed {seed}: kill -9 at {at:.1f} s, {how}: equal to the uninterrupted wave",
+           not bad, ", ".join(bad) + "\n" + log)
+
 # 2. Truncated and flipped exchange files: the stage reading each stops.
 readers = {"wave": "floor", "floor": "dem", "dem": "ejecta", "ejecta": "dispersion",
            "dispersion": "photometry", "photometry": "report"}
@@ -93,6 +140,9 @@ read = re.compile(r"(surface_history\.h5|floor_bins\.csv|theta_\d+\.\d\.csv|laun
                   r"final_state\.h5|ejecta\.h5|ejecta_summary\.json|states\.h5|heights\.csv|"
                   r"optical_depth\.csv|lightcurve\.csv|line_of_sight\.csv)$")
 files = [(r, f) for r, f in files if read.search(f)]
+# ejecta_summary.json is read by the photometry (the population's share of
+# the brightening), not by the dispersion.
+files = [("photometry" if f.endswith("ejecta_summary.json") else r, f) for r, f in files]
 print(f"     {len(files)} exchange files to damage")
 rng = random.Random(20)
 for reader, rel in files:
@@ -110,26 +160,27 @@ for reader, rel in files:
                 data[i] ^= 0x5A
         with open(path, "wb") as f:
             f.write(data)
-        rc, log = run(base, "--only", reader)
+        rc, log = run_fixture(base, "--only", reader)
         name = os.path.basename(rel)
         expect(f"{rel} {how} at {at}: --only {reader} stops with exit code 2 naming it",
                rc == 2 and name in log and "internal error" not in log, log)
     with open(path, "wb") as f:
         f.write(good)
-rc, log = run(base, "--only", "report")
+rc, log = run_fixture(base, "--only", "report")
 expect("control: the restored files pass", rc == 0, log)
 
-# 3. A full disk: writes beyond 64 KiB fail.
+# 3. A full disk: writes beyond 64 KiB fail. The limit is set in each rank
+# only (a wrapper that sets it and execs cocoa), not in mpirun, whose PMIx
+# store then cannot be created; shared-memory transport off, whose segments
+# the ranks could not create either (both measured: MPI_Init failed).
 out = copy("full")
 shutil.rmtree(os.path.join(out, "dispersion"))
-
-
-def limit():
-    signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
-    resource.setrlimit(resource.RLIMIT_FSIZE, (64 * 1024, 64 * 1024))
-
-
-rc, log = run(out, "--only", "dispersion", preexec_fn=limit)
+LIMIT = ("import os, resource, signal, sys; signal.signal(signal.SIGXFSZ, signal.SIG_IGN); "
+         "resource.setrlimit(resource.RLIMIT_FSIZE, (64 * 1024, 64 * 1024)); "
+         "os.execv(sys.argv[1], sys.argv[1:])")
+rc, log = h.run([h.MPI, "--mca", "btl", "self,tcp", "-np", "2", sys.executable, "-c", LIMIT,
+                 os.path.join(h.BIN, "cocoa"), h.PRM, "--set", "Output directory=" + out,
+                 "--set", "Pipeline/Make figures=false", "--only", "dispersion"])
 expect("full disk: exit code 3 (a failed run, not a crash)", rc == 3, log)
 expect("full disk: the message names a file it could not write",
        re.search(r"(disk full|HDF5 error|Cannot write|failed)", log) is not None, log)

@@ -311,9 +311,14 @@ rc, log, seen = interrupt(out, signal.SIGTERM)
 expect("damaged: the run to damage stopped at SIGTERM (exit code 143)", rc == 143, log)
 files = sorted(glob.glob(os.path.join(out, "wave_checkpoint.step*.rank1.h5")))
 if files:
+    # 64 bytes flipped (XOR), never the same: zeros written over a run of
+    # zeros (the plastic strain where nothing yielded) changed nothing, and
+    # the damaged file once passed its checksum and resumed.
     with open(files[-1], "r+b") as f:
         f.seek(os.path.getsize(files[-1]) // 2)
-        f.write(b"\x00" * 64)
+        data = f.read(64)
+        f.seek(os.path.getsize(files[-1]) // 2)
+        f.write(bytes(b ^ 0x5A for b in data))
 rc, log = run(out)
 expect("a damaged checkpoint: exit code 2", rc == 2, log)
 expect("a damaged checkpoint: the message names the file",

@@ -89,12 +89,7 @@ namespace cocoa::coupling
         s.fraction_above_escape        = above / e.weight_total;
         s.fraction_above_system_escape = above_sys / e.weight_total;
       }
-    s.speed_p10     = weighted_quantile(speed, w, 0.1);
-    s.speed_p50     = weighted_quantile(speed, w, 0.5);
-    s.speed_p90     = weighted_quantile(speed, w, 0.9);
-    s.elevation_p10 = weighted_quantile(elevation, w, 0.1);
-    s.elevation_p50 = weighted_quantile(elevation, w, 0.5);
-    s.elevation_p90 = weighted_quantile(elevation, w, 0.9);
+    set_launch_quantiles(s, speed, elevation, w);
     return e;
   }
 } // namespace cocoa::coupling

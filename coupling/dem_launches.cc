@@ -178,12 +178,19 @@ namespace cocoa::coupling
         s.fraction_above_escape        = above / s.launched_mass;
         s.fraction_above_system_escape = above_sys / s.launched_mass;
       }
-    s.speed_p10     = weighted_quantile(speed, mass, 0.1);
-    s.speed_p50     = weighted_quantile(speed, mass, 0.5);
-    s.speed_p90     = weighted_quantile(speed, mass, 0.9);
-    s.elevation_p10 = weighted_quantile(elevation, mass, 0.1);
-    s.elevation_p50 = weighted_quantile(elevation, mass, 0.5);
-    s.elevation_p90 = weighted_quantile(elevation, mass, 0.9);
+    set_launch_quantiles(s, speed, elevation, mass);
     return s;
+  }
+
+  void
+  set_launch_quantiles(LaunchStatistics &s, const std::vector<double> &speed,
+                       const std::vector<double> &elevation, const std::vector<double> &w)
+  {
+    s.speed_p10     = weighted_quantile(speed, w, 0.1);
+    s.speed_p50     = weighted_quantile(speed, w, 0.5);
+    s.speed_p90     = weighted_quantile(speed, w, 0.9);
+    s.elevation_p10 = weighted_quantile(elevation, w, 0.1);
+    s.elevation_p50 = weighted_quantile(elevation, w, 0.5);
+    s.elevation_p90 = weighted_quantile(elevation, w, 0.9);
   }
 } // namespace cocoa::coupling

@@ -67,6 +67,12 @@ namespace cocoa::coupling
   double
   weighted_quantile(std::vector<double> values, std::vector<double> w, double q);
 
+  /// The 10th, 50th and 90th percentiles of launch speed and elevation in
+  /// @p s, weighted by @p w (a box's grain masses, or an ensemble's weights).
+  void
+  set_launch_quantiles(LaunchStatistics &s, const std::vector<double> &speed,
+                       const std::vector<double> &elevation, const std::vector<double> &w);
+
   LaunchStatistics
   launch_statistics(const DemLaunches &l,
                     const DemBed &     bed,

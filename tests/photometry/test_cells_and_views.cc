@@ -36,6 +36,32 @@ namespace
   {
     return -2.5 * std::log10(f);
   }
+
+  /// A camera 10 km from the body along +x, 64 x 64 pixels over 0.03 rad.
+  Camera
+  camera_10km()
+  {
+    Camera cam;
+    cam.position      = {1e4, 0, 0};
+    cam.field_of_view = 0.03;
+    cam.pixels        = 64;
+    return cam;
+  }
+
+  /// A sheet of n grains 1 km in front of the body (x = 1000 m), uniform
+  /// over a @p side square, of optical depth @p tau (cross-section per area).
+  Grains
+  dust_sheet(int n, double side, double tau, RandomStream rng)
+  {
+    Grains g;
+    for (int i = 0; i < n; ++i)
+      {
+        g.r.push_back({1000, side * (rng.uniform() - 0.5), side * (rng.uniform() - 0.5)});
+        g.sigma.push_back(tau * side * side / n);
+        g.sigma_ext.push_back(tau * side * side / n);
+      }
+    return g;
+  }
 } // namespace
 
 TEST(ThickDust, TenTimesTheMassIsTwoAndAHalfMagnitudesWhenThin)
@@ -50,8 +76,8 @@ TEST(ThickDust, TenTimesTheMassIsTwoAndAHalfMagnitudesWhenThin)
   // Optically thick (mean tau ~ 3 and ~ 30): the dust light saturates at
   // about the covered area times the flux per cross-section, so ten times
   // the mass brightens by a fraction of a magnitude only.
-  const auto t1  = aperture_flux(cloud(4000, a, 3 * M_PI * a * a), 2 * a, set);
-  const auto t10 = aperture_flux(cloud(4000, a, 30 * M_PI * a * a), 2 * a, set);
+  const auto   t1   = aperture_flux(cloud(4000, a, 3 * M_PI * a * a), 2 * a, set);
+  const auto   t10  = aperture_flux(cloud(4000, a, 30 * M_PI * a * a), 2 * a, set);
   const double gain = mag(t10.thick) - mag(t1.thick);
   EXPECT_GT(gain, -0.5);
   EXPECT_LT(gain, 0.0);
@@ -68,25 +94,22 @@ TEST(ThickDust, SlabFactorAndNucleusDimming)
   EXPECT_NEAR(slab_factor(50.0), 1.0 / 50, 1e-15);
   // A uniform screen of tau = 0.5 in front of the origin, and as much
   // behind: the nucleus sees only the front half.
-  const double a    = 100;
-  auto         p    = cloud(20000, a, 2 * 0.5 * M_PI * a * a);
+  const double a = 100;
+  auto         p = cloud(20000, a, 2 * 0.5 * M_PI * a * a);
   CellSettings set;
   set.max_per_cell = 400; // large cells: little shot noise
-  const auto f = aperture_flux(p, a, set);
+  const auto f     = aperture_flux(p, a, set);
   EXPECT_NEAR(f.tau_centre, 0.5, 0.05);
 }
 
 TEST(SpacecraftView, BareLambertSphereAndDimmingByADustScreen)
 {
   // Camera 10 km from an 84 m sphere along +x, Sun behind the camera.
-  Camera cam;
-  cam.position      = {1e4, 0, 0};
-  cam.field_of_view = 0.03;
-  cam.pixels        = 64;
+  const Camera            cam = camera_10km();
   const Vec3              sun{1, 0, 0};
   const std::vector<Body> bodies = {{Vec3{}, 84, 0.15}};
   const IsotropicPhase    iso;
-  const View bare = render_view(cam, sun, bodies, Vec3{1, 0, 0}, Grains{}, iso, 0.15);
+  const View              bare = render_view(cam, sun, bodies, Vec3{1, 0, 0}, Grains{}, iso, 0.15);
   // Centre pixels at zero phase: I/F = 1.5 p mu0, mu0 ~ 1.
   EXPECT_NEAR(bare.image.at(32, 32), 1.5 * 0.15, 2e-3);
   EXPECT_NEAR(bare.phase_deg, 0.0, 1e-9);
@@ -99,17 +122,9 @@ TEST(SpacecraftView, BareLambertSphereAndDimmingByADustScreen)
   // depth 0.7 (cross-section per area), with ~25 macro-particles per pixel:
   // the disk is dimmed by exp(-0.7). tau per solid angle uses the sheet's
   // own distance, sigma / (d^2 Omega).
-  Grains       g;
-  RandomStream rng(3, 0);
-  const int    n = 300000;
-  const double side = 500, tau = 0.7;
-  for (int i = 0; i < n; ++i)
-    {
-      g.r.push_back({1000, side * (rng.uniform() - 0.5), side * (rng.uniform() - 0.5)});
-      g.sigma.push_back(tau * side * side / n);
-      g.sigma_ext.push_back(tau * side * side / n);
-    }
-  const View dim = render_view(cam, sun, bodies, Vec3{1, 0, 0}, g, iso, 0.0);
+  const double tau = 0.7;
+  Grains       g   = dust_sheet(300000, 500, tau, RandomStream(3, 0));
+  const View   dim = render_view(cam, sun, bodies, Vec3{1, 0, 0}, g, iso, 0.0);
   EXPECT_NEAR(dim.mean_tau_disk, tau, 0.02);
   // Shot noise of the macro-particles raises <exp(-tau)> a little (Jensen).
   EXPECT_NEAR(dim.mean_transmission_disk, std::exp(-tau), 0.02);
@@ -127,10 +142,7 @@ TEST(SpacecraftView, SamplingErrorIsTheScatterOfRealisations)
   // The macro-particle sampling error of the mean tau (a bootstrap over
   // the grains) against the scatter of 40 independent realisations of a
   // sparse screen (2000 grains over 500 m, ~40 on the disk) of tau 0.7.
-  Camera cam;
-  cam.position      = {1e4, 0, 0};
-  cam.field_of_view = 0.03;
-  cam.pixels        = 64;
+  const Camera            cam = camera_10km();
   const Vec3              sun{1, 0, 0};
   const std::vector<Body> bodies = {{Vec3{}, 84, 0.15}};
   const IsotropicPhase    iso;
@@ -139,15 +151,8 @@ TEST(SpacecraftView, SamplingErrorIsTheScatterOfRealisations)
   double                  sum = 0, sq = 0, err = 0;
   for (int k = 0; k < runs; ++k)
     {
-      Grains       g;
-      RandomStream rng(11, k);
-      for (int i = 0; i < n; ++i)
-        {
-          g.r.push_back({1000, side * (rng.uniform() - 0.5), side * (rng.uniform() - 0.5)});
-          g.sigma.push_back(tau * side * side / n);
-          g.sigma_ext.push_back(tau * side * side / n);
-        }
-      const View v = render_view(cam, sun, bodies, Vec3{1, 0, 0}, g, iso, 0.0);
+      const Grains g = dust_sheet(n, side, tau, RandomStream(11, k));
+      const View   v = render_view(cam, sun, bodies, Vec3{1, 0, 0}, g, iso, 0.0);
       sum += v.mean_tau_disk;
       sq += v.mean_tau_disk * v.mean_tau_disk;
       err += v.sampling_error_tau_disk / runs;

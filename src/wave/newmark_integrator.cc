@@ -1,7 +1,6 @@
 #include "wave/newmark_integrator.h"
 
 #include "common/error.h"
-#include "common/progress.h"
 
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/base/timer.h>
@@ -214,16 +213,32 @@ namespace cocoa::wave
     };
   } // namespace
 
-  NewmarkResult
-  run_newmark(const NewmarkProblem &p,
-              const NewmarkSettings &s,
-              VectorType &           u,
-              VectorType &           v,
-              const std::function<void(unsigned long, double, const VectorType &,
-                                       const VectorType &, const VectorType &, double)> &observe,
-              bool verbose)
+  class NewmarkIntegrator::Impl
   {
-    const double beta = 0.25, gamma = 0.5, dt = p.dt;
+  public:
+    static constexpr double beta = 0.25, gamma = 0.5;
+    Impl(const NewmarkProblem &p, const NewmarkSettings &s, VectorType &u, VectorType &v,
+         bool verbose);
+    /// f at t_n: the impulse of the surrounding step divided by dt, so that
+    /// the trapezoidal impulses of Newmark sum to exactly P.
+    void
+    force(double t, VectorType &f) const;
+
+    const NewmarkProblem &        p;
+    VectorType &                  u;
+    VectorType &                  v;
+    std::unique_ptr<LinearSystem> system;
+    VectorType                    a, ku, rhs, u_star, v_star, inv_mass;
+    unsigned long                 cg_iterations = 0;
+  };
+
+  NewmarkIntegrator::Impl::Impl(const NewmarkProblem &p, const NewmarkSettings &s,
+                                VectorType &u, VectorType &v, bool verbose)
+    : p(p)
+    , u(u)
+    , v(v)
+  {
+    const double dt   = p.dt;
     MPI_Comm     comm = p.dof_handler.get_communicator();
     IndexSet     relevant;
     DoFTools::extract_locally_relevant_dofs(p.dof_handler, relevant);
@@ -231,8 +246,7 @@ namespace cocoa::wave
     DoFTools::make_sparsity_pattern(p.dof_handler, dsp, p.constraints, false);
     SparsityTools::distribute_sparsity_pattern(dsp, p.dof_handler.locally_owned_dofs(), comm,
                                                relevant);
-    Timer                         setup;
-    std::unique_ptr<LinearSystem> system;
+    Timer setup;
     if (s.backend == "PETSc")
       system = std::make_unique<PETScSystem>(p, beta * dt * dt, dsp, s);
     else
@@ -243,7 +257,6 @@ namespace cocoa::wave
                 << ", matrix assembled and preconditioner set up in " << setup.wall_time()
                 << " s" << std::endl;
 
-    VectorType a, ku, rhs, u_star, v_star, inv_mass;
     p.op.initialize_dof_vector(a);
     p.op.initialize_dof_vector(ku);
     p.op.initialize_dof_vector(rhs);
@@ -254,80 +267,87 @@ namespace cocoa::wave
     for (unsigned i = 0; i < inv_mass.locally_owned_size(); ++i)
       if (p.constraints.is_constrained(inv_mass.get_partitioner()->local_to_global(i)))
         inv_mass.local_element(i) = 0;
-    // Force at t_n: the impulse of the surrounding step divided by dt, so
-    // that the trapezoidal impulses of Newmark sum to exactly P.
-    auto force = [&](double t, VectorType &f) {
-      f = 0;
-      if (!p.load || !p.time_function)
-        return;
-      const double F = p.momentum *
-                       (p.time_function->cumulative(t + 0.5 * dt) -
-                        p.time_function->cumulative(t - 0.5 * dt)) /
-                       dt;
-      for (unsigned k = 0; k < p.load->dofs.size(); ++k)
-        f.local_element(p.load->dofs[k]) += F * p.load->values[k];
-    };
     // Consistent initial acceleration a_0 = M^-1 (f_0 - K u_0).
     p.op.apply(ku, u);
     force(0, rhs);
     for (unsigned i = 0; i < a.locally_owned_size(); ++i)
       a.local_element(i) = inv_mass.local_element(i) * (rhs.local_element(i) - ku.local_element(i));
-
-    const unsigned long n_steps = std::llround(p.end_time / dt);
-    Progress            progress("wave (implicit)", n_steps, verbose, 10);
-    NewmarkResult       result;
-    Timer               timer;
     u_star.reinit(u);
     v_star.reinit(v);
-    for (unsigned long n = 0; n < n_steps; ++n)
+  }
+
+  void
+  NewmarkIntegrator::Impl::force(double t, VectorType &f) const
+  {
+    f = 0;
+    if (!p.load || !p.time_function)
+      return;
+    const double dt = p.dt;
+    const double F  = p.momentum *
+                     (p.time_function->cumulative(t + 0.5 * dt) -
+                      p.time_function->cumulative(t - 0.5 * dt)) /
+                     dt;
+    for (unsigned k = 0; k < p.load->dofs.size(); ++k)
+      f.local_element(p.load->dofs[k]) += F * p.load->values[k];
+  }
+
+  NewmarkIntegrator::NewmarkIntegrator(const NewmarkProblem &p, const NewmarkSettings &s,
+                                       VectorType &u, VectorType &v, bool verbose)
+    : impl(std::make_unique<Impl>(p, s, u, v, verbose))
+  {}
+
+  NewmarkIntegrator::~NewmarkIntegrator() = default;
+
+  double
+  NewmarkIntegrator::step(double t1)
+  {
+    auto &       m    = *impl;
+    const auto & p    = m.p;
+    const double dt   = p.dt, beta = Impl::beta, gamma = Impl::gamma;
+    auto &       u    = m.u;
+    auto &       v    = m.v;
+    auto &       a    = m.a;
+    for (unsigned i = 0; i < u.locally_owned_size(); ++i)
       {
-        const double t1 = (n + 1) * dt;
-        for (unsigned i = 0; i < u.locally_owned_size(); ++i)
-          {
-            u_star.local_element(i) = u.local_element(i) + dt * v.local_element(i) +
-                                      (0.5 - beta) * dt * dt * a.local_element(i);
-            v_star.local_element(i) = v.local_element(i) + (1 - gamma) * dt * a.local_element(i);
-          }
-        p.op.apply(ku, u_star);
-        force(t1, rhs);
-        rhs -= ku;
-        p.constraints.set_zero(rhs);
-        result.cg_iterations += system->solve(rhs, a);
-        p.constraints.set_zero(a);
-        for (unsigned i = 0; i < u.locally_owned_size(); ++i)
-          {
-            u.local_element(i) = u_star.local_element(i) + beta * dt * dt * a.local_element(i);
-            v.local_element(i) = v_star.local_element(i) + gamma * dt * a.local_element(i);
-          }
-        if (observe)
-          {
-            p.op.apply(ku, u);
-            double e = 0;
-            for (unsigned i = 0; i < u.locally_owned_size(); ++i)
-              if (inv_mass.local_element(i) > 0)
-                e += 0.5 * p.lumped_mass.local_element(i) * v.local_element(i) *
-                       v.local_element(i) +
-                     0.5 * u.local_element(i) * ku.local_element(i);
-            e = Utilities::MPI::sum(e, comm);
-            if (!std::isfinite(e))
-              throw RunError("The implicit solution became NaN at step " + std::to_string(n + 1) +
-                             "; check the mesh and the linear solver tolerance.");
-            u.update_ghost_values();
-            v.update_ghost_values();
-            a.update_ghost_values();
-            observe(n + 1, t1, u, v, a, e);
-            u.zero_out_ghost_values();
-            v.zero_out_ghost_values();
-            a.zero_out_ghost_values();
-          }
-        progress.update(n + 1, t1);
+        m.u_star.local_element(i) = u.local_element(i) + dt * v.local_element(i) +
+                                    (0.5 - beta) * dt * dt * a.local_element(i);
+        m.v_star.local_element(i) = v.local_element(i) + (1 - gamma) * dt * a.local_element(i);
       }
-    result.steps     = n_steps;
-    result.wall_time = timer.wall_time();
-    if (verbose)
-      std::cout << "wave: " << n_steps << " implicit steps, " << result.cg_iterations
-                << " CG iterations in all (" << double(result.cg_iterations) / n_steps
-                << " per step), " << result.wall_time << " s" << std::endl;
-    return result;
+    p.op.apply(m.ku, m.u_star);
+    m.force(t1, m.rhs);
+    m.rhs -= m.ku;
+    p.constraints.set_zero(m.rhs);
+    m.cg_iterations += m.system->solve(m.rhs, a);
+    p.constraints.set_zero(a);
+    for (unsigned i = 0; i < u.locally_owned_size(); ++i)
+      {
+        u.local_element(i) = m.u_star.local_element(i) + beta * dt * dt * a.local_element(i);
+        v.local_element(i) = m.v_star.local_element(i) + gamma * dt * a.local_element(i);
+      }
+    p.op.apply(m.ku, u);
+    double e = 0;
+    for (unsigned i = 0; i < u.locally_owned_size(); ++i)
+      if (m.inv_mass.local_element(i) > 0)
+        e += 0.5 * p.lumped_mass.local_element(i) * v.local_element(i) * v.local_element(i) +
+             0.5 * u.local_element(i) * m.ku.local_element(i);
+    return Utilities::MPI::sum(e, p.dof_handler.get_communicator());
+  }
+
+  VectorType &
+  NewmarkIntegrator::acceleration()
+  {
+    return impl->a;
+  }
+
+  const VectorType &
+  NewmarkIntegrator::acceleration() const
+  {
+    return impl->a;
+  }
+
+  unsigned long
+  NewmarkIntegrator::cg_iterations() const
+  {
+    return impl->cg_iterations;
   }
 } // namespace cocoa::wave

@@ -18,6 +18,7 @@
 #include <deal.II/lac/affine_constraints.h>
 
 #include <functional>
+#include <memory>
 #include <string>
 
 namespace cocoa::wave
@@ -29,8 +30,8 @@ namespace cocoa::wave
     double      tolerance      = 1e-10;      ///< relative residual of CG
   };
 
-  /// What the integrator needs each step; sample(n, t, u, v, a) is called
-  /// after every step with ghosted vectors of the matrix-free layout.
+  /// What the integrator needs: the discretization, the lumped mass, the
+  /// source (load and time function, or none), the step and the end time.
   struct NewmarkProblem
   {
     const dealii::Mapping<3> &               mapping;
@@ -45,23 +46,35 @@ namespace cocoa::wave
     double                                   dt, end_time;
   };
 
-  struct NewmarkResult
+  /// Newmark's average-acceleration scheme, one step at a time (the
+  /// stepper of the implicit scheme under the common time loop): u and v
+  /// are the caller's, advanced in place; the acceleration is held here.
+  class NewmarkIntegrator
   {
-    unsigned long steps = 0;
-    unsigned long cg_iterations = 0;
-    double        wall_time = 0;
-  };
+  public:
+    /// Assemble M + beta dt^2 K and set up its preconditioner; a is the
+    /// consistent initial acceleration M^-1 (f_0 - K u) of the current u.
+    NewmarkIntegrator(const NewmarkProblem &problem, const NewmarkSettings &settings,
+                      VectorType &u, VectorType &v, bool verbose);
+    ~NewmarkIntegrator();
 
-  /// Run from rest (or from @p u, @p v, with a consistent initial
-  /// acceleration). @p observe is called after each step n+1 with the state
-  /// at t_{n+1} and the energy 1/2 v M v + 1/2 u K u.
-  NewmarkResult
-  run_newmark(const NewmarkProblem &problem,
-              const NewmarkSettings &settings,
-              VectorType &           u,
-              VectorType &           v,
-              const std::function<void(unsigned long step, double t, const VectorType &u,
-                                       const VectorType &v, const VectorType &a,
-                                       double energy)> &observe,
-              bool verbose);
+    /// From t_{n+1} - dt to @p t_next = t_{n+1}: u, v and a at t_{n+1}.
+    /// Returns the energy 1/2 v M v + 1/2 u K u there [J].
+    double
+    step(double t_next);
+
+    /// a at the current step (a restart sets the one its checkpoint holds).
+    VectorType &
+    acceleration();
+    const VectorType &
+    acceleration() const;
+
+    /// CG iterations in all steps so far.
+    unsigned long
+    cg_iterations() const;
+
+  private:
+    class Impl;
+    std::unique_ptr<Impl> impl;
+  };
 } // namespace cocoa::wave

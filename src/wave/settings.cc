@@ -55,8 +55,9 @@ namespace cocoa::wave
     d("Time stepping/Progress interval", "10", Double(0), "s",
       "Wall time between progress lines.");
     d("Checkpoint/Interval", "0", Double(0), "s",
-      "Simulated time between checkpoints of the explicit scheme (0: none): the "
-      "displacement, velocity, memory variables, plastic state, projectile, receiver "
+      "Simulated time between checkpoints (0: none): the displacement, velocity (and "
+      "the implicit scheme's acceleration), memory variables, plastic state, projectile, "
+      "receiver "
       "histories and energy tally after a whole step, in the output directory "
       "(wave_checkpoint.h5 and one wave_checkpoint.stepN.rankK.h5 per rank; removed when "
       "the run completes). A restart on the same number of ranks continues bit for bit; "
@@ -272,10 +273,6 @@ namespace cocoa::wave
     s.checkpoint_at_signal = p.get_bool("Wave/Checkpoint/At signal");
     s.checkpoint_resume    = p.get_bool("Wave/Checkpoint/Resume");
     s.scheme            = p.get("Wave/Time stepping/Scheme");
-    if (s.checkpoint_interval > 0 && s.scheme == "implicit")
-      throw p.error("Wave/Checkpoint/Interval",
-                    "checkpoints are implemented for the explicit scheme only; set it to 0 "
-                    "or Wave/Time stepping/Scheme = explicit.");
     s.implicit.backend  = p.get("Wave/Time stepping/Implicit/Backend");
     s.implicit.preconditioner = p.get("Wave/Time stepping/Implicit/Preconditioner");
 #ifndef DEAL_II_TRILINOS_WITH_MUELU

@@ -6,6 +6,7 @@
 #include "common/json.h"
 #include "common/output_directory.h"
 #include "common/progress.h"
+#include "common/time_loop.h"
 #include "wave/attenuation.h"
 #include "wave/checkpoint.h"
 #include "wave/mesh.h"
@@ -72,6 +73,19 @@ namespace cocoa::wave
       const double p = std::pow(10.0, std::floor(std::log10(x)) - 2);
       return std::floor(x / p) * p;
     }
+
+    /// The wave's state as the time loop's observers read it.
+    struct WaveState
+    {
+      const VectorType *u = nullptr; ///< u_{n+1}
+      /// v_{n+1/2} (leapfrog) or v_{n+1} (Newmark)
+      const VectorType *v = nullptr;
+      const VectorType *a = nullptr; ///< a_{n+1} (Newmark; null for the leapfrog)
+      bool              has_info      = false; ///< info holds the budget after the step
+      bool              source_active = false; ///< the step had a source or body force
+      double            row_time      = 0;     ///< time of its energy.csv row [s]
+      StepInfo          info          = {};
+    };
   } // namespace
 
   class WaveSolver::Impl
@@ -91,9 +105,18 @@ namespace cocoa::wave
     void setup();
     double lanczos_lambda_max();
     RunSummary run(OutputDirectory *out);
-    RunSummary run_implicit(OutputDirectory *out, ReceiverSet *receivers,
-                            SnapshotWriter *snapshots, unsigned long snapshot_every,
-                            CsvWriter &energy_csv);
+    /// The initial state of set_initial_state() (u_0, v_{-1/2}).
+    void set_initial_fields();
+    /// The steppers of the two schemes (each advances u and v in place).
+    class Leapfrog;
+    class Implicit;
+    /// The observers of a run: receivers, snapshots, the energy budget,
+    /// checkpoints and the signal stop.
+    void observe(TimeLoop<WaveState> &loop, OutputDirectory *out, ReceiverSet *receivers,
+                 SnapshotWriter *snapshots, CsvWriter &energy_csv, const Schedule &energy,
+                 const Schedule &energy_rows_due);
+    /// The energy budget after a step: checks, the caller's observer, energy.csv.
+    void record_energy(const WaveState &st, CsvWriter *energy_csv);
     void write_results(OutputDirectory *out, ReceiverSet *receivers, const RunSummary &summary,
                        CsvWriter &energy_csv);
     void energies(double I_n, double dt, double body_work, StepInfo &info);
@@ -101,19 +124,19 @@ namespace cocoa::wave
     double initial_energy();
     void   check_plastic_state() const;
     void   describe_rheology();
+    /// The fields a checkpoint holds: u and v, and a for Newmark.
+    std::vector<VectorType *> state_fields();
     /// The state after @p steps whole steps, for a checkpoint.
     CheckpointState checkpoint_state(unsigned long steps, const ReceiverSet *receivers,
-                                     const SnapshotWriter *snapshots, double reference_energy,
-                                     double body_work, const RunSummary &summary) const;
-    /// u and v at the dofs of each owned cell, keyed by cell id.
-    CellRecords cell_dof_records() const;
-    /// The owned entries of u and v from such records (any partition's).
+                                     const SnapshotWriter *snapshots);
+    /// The state fields at the dofs of each owned cell, keyed by cell id.
+    CellRecords cell_dof_records();
+    /// The owned entries of the state fields from such records (any partition's).
     void load_cell_dofs(const CellLookup &cells);
     /// Continue from a checkpoint of this run in @p out, if there is one
     /// (written on any number of ranks): returns the steps done (0: none).
     unsigned long resume(OutputDirectory &out, ReceiverSet *receivers,
-                         SnapshotWriter *snapshots, CsvWriter &energy_csv,
-                         double &reference_energy, double &body_work, RunSummary &summary);
+                         SnapshotWriter *snapshots, CsvWriter &energy_csv);
 
     WaveSettings              s;
     MPI_Comm                  comm;
@@ -154,6 +177,11 @@ namespace cocoa::wave
     double                              n_qpoints = 1; ///< quadrature points, all ranks
     double prestress_outside = 0; ///< fraction of them where the prestress violates yield
     std::vector<double> energy_rows; ///< of energy.csv so far, row-major (checkpoints)
+    // The run's tallies (a checkpoint restores them).
+    double     reference_energy = 0; ///< after the last source step (blow-up check) [J]
+    double     body_work        = 0; ///< of the body forces so far [J]
+    RunSummary summary;
+    std::unique_ptr<NewmarkIntegrator> newmark; ///< the implicit scheme's integrator
   };
 
   void
@@ -642,30 +670,328 @@ namespace cocoa::wave
   }
   } // namespace
 
+  void
+  WaveSolver::Impl::set_initial_fields()
+  {
+    if (!have_initial)
+      return;
+    VectorTools::interpolate(mapping, dof_handler, WrappedFunction(u0), u);
+    VectorTools::interpolate(mapping, dof_handler, WrappedFunction(v0), v);
+    constraints.set_zero(u);
+    constraints.set_zero(v);
+    if (v0_half)
+      return;
+    // v_{-1/2} = v_0 - dt/2 a_0 with a_0 = M^-1 (f_0 - K u_0).
+    op->apply(ku, u);
+    for (unsigned i = 0; i < v.locally_owned_size(); ++i)
+      {
+        double f = -ku.local_element(i);
+        for (const auto &[F, g] : body_forces)
+          f += g(0.0) * F.local_element(i);
+        v.local_element(i) -= 0.5 * dt * inv_mass.local_element(i) * f;
+      }
+  }
+
+  /// The explicit scheme: the leapfrog of ElasticOperator::leapfrog_step with
+  /// the source's impulse (projectile contact or prescribed) and the body
+  /// forces, and the energy budget at the steps of @p energy.
+  class WaveSolver::Impl::Leapfrog : public Stepper<WaveState>
+  {
+  public:
+    Leapfrog(Impl &w, Schedule energy)
+      : w(w)
+      , energy(std::move(energy))
+    {
+      st.u = &w.u;
+      st.v = &w.v;
+    }
+
+    void
+    advance(const LoopClock &now, double dt) override
+    {
+      const unsigned long n           = now.step;
+      const double        t           = now.time;
+      const bool          energy_step = energy.due(n + 1);
+      w.op->request_stored_energy(energy_step);
+      // Impulse of this step: the contact force of the projectile at u_n
+      // times dt, or P (S(t + dt/2) - S(t - dt/2)); its work is
+      // I_n b . (v_{n-1/2} + v_{n+1/2}) / 2.
+      double I_n = 0, bv_before = 0;
+      if (w.projectile)
+        {
+          const auto   ub = w.patch_dots(w.u, w.v);
+          const double F  = w.projectile->force(ub[0]);
+          w.projectile->advance(F, dt);
+          I_n       = dt * F;
+          bv_before = ub[1];
+        }
+      else if (w.time_function && t - 0.5 * dt < w.time_function->end_time())
+        {
+          I_n = w.s.source.momentum * (w.time_function->cumulative(t + 0.5 * dt) -
+                                       w.time_function->cumulative(t - 0.5 * dt));
+          if (I_n != 0)
+            bv_before = w.patch_dots(w.v, w.v)[0];
+        }
+      const auto &load = w.load;
+      if (I_n != 0)
+        {
+          for (unsigned k = 0; k < load.dofs.size(); ++k)
+            w.v.local_element(load.dofs[k]) +=
+              I_n * load.values[k] * w.inv_mass.local_element(load.dofs[k]);
+          for (unsigned d = 0; d < 3; ++d)
+            w.impulse[d] += I_n * load.total[d];
+        }
+      for (const auto &[F, g] : w.body_forces)
+        {
+          const double gn = dt * g(t);
+          w.body_work += 0.5 * gn * (F * w.v); // with the velocity after the step below
+          for (unsigned i = 0; i < w.v.locally_owned_size(); ++i)
+            w.v.local_element(i) += gn * w.inv_mass.local_element(i) * F.local_element(i);
+          w.body_work -= 0.5 * gn * (F * w.v);
+        }
+      w.op->leapfrog_step(w.u, w.v, w.ku, w.inv_mass, dt);
+      if (I_n != 0)
+        w.source_work += I_n * 0.5 * (bv_before + w.patch_dots(w.v, w.v)[0]);
+      for (const auto &[F, g] : w.body_forces)
+        w.body_work += 0.5 * dt * g(t) * (F * w.v);
+
+      st.has_info      = energy_step;
+      st.source_active = I_n != 0 || !w.body_forces.empty();
+      if (energy_step)
+        {
+          StepInfo info;
+          info.step = n + 1;
+          info.time = t + dt;
+          w.energies(I_n, dt, w.body_work, info);
+          st.info     = info;
+          st.row_time = t + 0.5 * dt;
+        }
+    }
+
+    const WaveState &
+    state() const override
+    {
+      return st;
+    }
+
+  private:
+    Impl &    w;
+    Schedule  energy;
+    WaveState st;
+  };
+
+  /// The implicit scheme: Newmark's average acceleration (NewmarkIntegrator),
+  /// the work of the load by the trapezoidal rule under which it conserves
+  /// the energy, and the energy budget after every step.
+  class WaveSolver::Impl::Implicit : public Stepper<WaveState>
+  {
+  public:
+    explicit Implicit(Impl &w)
+      : w(w)
+    {
+      if (!w.body_forces.empty())
+        throw std::logic_error("the implicit scheme takes no body forces");
+      problem = std::make_unique<NewmarkProblem>(NewmarkProblem{
+        w.mapping, w.dof_handler, w.constraints, w.material_fn, *w.op, w.mass,
+        w.time_function ? &w.load : nullptr, w.time_function.get(), w.s.source.momentum, w.dt,
+        w.s.end_time});
+      NewmarkSettings ns;
+      ns.backend        = w.s.implicit.backend;
+      ns.preconditioner = w.s.implicit.preconditioner;
+      ns.tolerance      = w.s.implicit.tolerance;
+      w.newmark = std::make_unique<NewmarkIntegrator>(*problem, ns, w.u, w.v, w.verbose);
+      st.u      = &w.u;
+      st.v      = &w.v;
+      st.a      = &w.newmark->acceleration();
+    }
+
+    /// The load's force at t_n: the impulse of the step around it over dt.
+    double
+    force(double t) const
+    {
+      const double dt = w.dt;
+      return w.time_function ? w.s.source.momentum *
+                                 (w.time_function->cumulative(t + 0.5 * dt) -
+                                  w.time_function->cumulative(t - 0.5 * dt)) /
+                                 dt
+                             : 0.0;
+    }
+
+    void
+    advance(const LoopClock &now, double dt) override
+    {
+      // (from the current u: after a restart too)
+      if (!bu_valid)
+        bu_old = w.patch_dots(w.u, w.u)[0];
+      bu_valid        = true;
+      const double t  = (now.step + 1) * dt;
+      const double e  = w.newmark->step(t);
+      const auto   bu = w.patch_dots(w.u, w.u)[0];
+      // Work of the load with the trapezoidal rule of average acceleration,
+      // (f_n + f_{n+1}) / 2 . (u_{n+1} - u_n).
+      w.source_work += 0.5 * (force(t - dt) + force(t)) * (bu - bu_old);
+      bu_old = bu;
+      StepInfo info;
+      info.step = now.step + 1;
+      info.time = t;
+      double kin = 0;
+      Vec3   p   = {{0, 0, 0}};
+      for (unsigned i = 0; i < w.v.locally_owned_size(); ++i)
+        if (w.inv_mass.local_element(i) > 0)
+          {
+            const double m = w.mass.local_element(i), vi = w.v.local_element(i);
+            p[w.component[i]] += m * vi;
+            kin += 0.5 * m * vi * vi;
+          }
+      double sums[4] = {kin, p[0], p[1], p[2]};
+      Utilities::MPI::sum(ArrayView<const double>(sums, 4), w.comm, ArrayView<double>(sums, 4));
+      info.kinetic = info.kinetic_half = sums[0];
+      info.strain = info.stored = e - sums[0];
+      info.discrete             = e;
+      info.source_work          = w.source_work;
+      info.balance              = w.source_work - e;
+      info.momentum             = {{sums[1], sums[2], sums[3]}};
+      info.impulse              = info.momentum; // internal forces sum to zero
+      st.info                   = info;
+      st.has_info               = true;
+      st.row_time               = t;
+      st.source_active          = force(t) != 0 || force(t - dt) != 0;
+    }
+
+    const WaveState &
+    state() const override
+    {
+      return st;
+    }
+
+  private:
+    Impl &                          w;
+    std::unique_ptr<NewmarkProblem> problem;
+    WaveState                       st;
+    double                          bu_old   = 0;
+    bool                            bu_valid = false;
+  };
+
+  void
+  WaveSolver::Impl::record_energy(const WaveState &st, CsvWriter *energy_csv)
+  {
+    const StepInfo &info = st.info;
+    if (s.rheology.plastic)
+      check_plastic_state();
+    if (!std::isfinite(info.discrete))
+      {
+        std::ostringstream os;
+        if (newmark)
+          os << "The implicit solution became NaN at step " << info.step
+             << "; check the mesh and the linear solver tolerance.";
+        else
+          os << "The solution became NaN at step " << info.step << ", t = " << info.time
+             << " s. Hint: reduce Wave/Time stepping/Safety factor or the "
+                "time step, and check the mesh for badly shaped cells.";
+        throw RunError(os.str());
+      }
+    // Blow-up: the energy more than doubles after the last step with a source
+    // impulse (no source can add energy then).
+    if (st.source_active)
+      reference_energy = 0;
+    else if (reference_energy == 0)
+      reference_energy = std::abs(info.discrete);
+    else if (std::abs(info.discrete) > 2 * reference_energy + 1e-300)
+      {
+        std::ostringstream os;
+        os << "Energy blow-up at step " << info.step << ", t = " << info.time
+           << " s: the discrete energy grew from " << reference_energy << " J to "
+           << info.discrete
+           << " J after the source ended. Hint: reduce Wave/Time "
+              "stepping/Safety factor or the time step.";
+        throw RunError(os.str());
+      }
+    if (observer && info.step % observe_every == 0)
+      observer(info);
+    record(info, st.row_time, energy_csv, summary, &energy_rows);
+  }
+
+  void
+  WaveSolver::Impl::observe(TimeLoop<WaveState> &loop, OutputDirectory *out,
+                            ReceiverSet *receivers, SnapshotWriter *snapshots,
+                            CsvWriter &energy_csv, const Schedule &energy,
+                            const Schedule &energy_rows_due)
+  {
+    const double dt = this->dt;
+    if (receivers && newmark) // all fields at t_{n+1}
+      loop.after_step(Schedule::every(1), [=](const LoopClock &c, const WaveState &st) {
+        for (const VectorType *x : {st.u, st.v, st.a})
+          x->update_ghost_values();
+        receivers->record(c.step, dt, *st.u, *st.v, *st.a);
+        for (const VectorType *x : {st.u, st.v, st.a})
+          x->zero_out_ghost_values();
+      });
+    else if (receivers) // u at t_n before the step, v_{n+1/2} after it
+      {
+        loop.before_step(Schedule::when([=](unsigned long n) { return receivers->due(n, dt); }),
+                         [=](const LoopClock &c, const WaveState &st) {
+                           st.u->update_ghost_values();
+                           st.v->update_ghost_values();
+                           receivers->before_step(c.step, dt, *st.u, *st.v);
+                           st.u->zero_out_ghost_values();
+                           st.v->zero_out_ghost_values();
+                         });
+        loop.after_step(
+          Schedule::when([=](unsigned long k) { return receivers->due(k - 1, dt); }),
+          [=](const LoopClock &c, const WaveState &st) {
+            st.v->update_ghost_values();
+            receivers->after_step(c.step - 1, dt, *st.v);
+            st.v->zero_out_ghost_values();
+          });
+      }
+    if (snapshots)
+      loop.after_step(Schedule::interval(s.output.snapshot_interval, dt),
+                      [=](const LoopClock &c, const WaveState &st) {
+                        snapshots->write(c.time, *st.u, *st.v);
+                      });
+    loop.after_step(energy, [this, out, &energy_csv, energy_rows_due](const LoopClock &c,
+                                                                       const WaveState &st) {
+      if (st.has_info)
+        record_energy(st, out && energy_rows_due.due(c.step) ? &energy_csv : nullptr);
+    });
+    if (!out)
+      return;
+    // Checkpoints after a whole step: at the interval and at a signal (every
+    // rank agrees on it), never after the last step.
+    loop.checkpoint(Schedule::interval(s.checkpoint_interval, dt), s.checkpoint_at_signal,
+                    [=](const LoopClock &c, const WaveState &) {
+                      Timer w;
+                      write_checkpoint(out->directory(), out->parameter_hash(),
+                                       checkpoint_state(c.step, receivers, snapshots), comm);
+                      if (verbose)
+                        std::cout << "wave: checkpoint of step " << c.step << " (t = " << c.time
+                                  << " s) written to " << checkpoint_index(out->directory())
+                                  << " in " << w.wall_time() << " s" << std::endl;
+                    });
+    const unsigned long n_steps = loop.steps();
+    loop.interrupt([this] { return agreed_interrupt_signal(comm); },
+                   [=](int signal, const LoopClock &c) {
+                     std::ostringstream os;
+                     os << "interrupted by signal " << signal
+                        << (signal == 15 ? " (SIGTERM)" : signal == 2 ? " (SIGINT)" : "")
+                        << ": the wave stage stopped after step " << c.step << " of " << n_steps
+                        << " (t = " << c.time << " s); "
+                        << (s.checkpoint_at_signal
+                              ? "checkpoint written to " + checkpoint_index(out->directory()) +
+                                  ": rerun the same command to continue"
+                              : std::string(
+                                  "no checkpoint written at the signal (Wave/Checkpoint/"
+                                  "At signal = false): a rerun continues from the last "
+                                  "periodic checkpoint, if any"));
+                     throw Interrupted(os.str());
+                   });
+  }
+
   RunSummary
   WaveSolver::Impl::run(OutputDirectory *out)
   {
     const unsigned long n_steps = std::llround(s.end_time / dt);
-    // Initial state.
-    if (have_initial)
-      {
-        VectorTools::interpolate(mapping, dof_handler, WrappedFunction(u0), u);
-        VectorTools::interpolate(mapping, dof_handler, WrappedFunction(v0), v);
-        constraints.set_zero(u);
-        constraints.set_zero(v);
-        if (!v0_half)
-          {
-            // v_{-1/2} = v_0 - dt/2 a_0 with a_0 = M^-1 (f_0 - K u_0).
-            op->apply(ku, u);
-            for (unsigned i = 0; i < v.locally_owned_size(); ++i)
-              {
-                double f = -ku.local_element(i);
-                for (const auto &[F, g] : body_forces)
-                  f += g(0.0) * F.local_element(i);
-                v.local_element(i) -= 0.5 * dt * inv_mass.local_element(i) * f;
-              }
-          }
-      }
+    set_initial_fields();
     energy_at_start = initial_energy();
 
     std::unique_ptr<ReceiverSet>    receivers;
@@ -684,186 +1010,77 @@ namespace cocoa::wave
         if (verbose)
           std::cout << "wave: " << receivers->n_receivers() << " receivers" << std::endl;
       }
-    const unsigned long snapshot_every =
-      s.output.snapshot_interval > 0
-        ? std::max<unsigned long>(1, std::llround(s.output.snapshot_interval / dt))
-        : 0;
-
-    if (s.scheme == "implicit")
-      return run_implicit(out, receivers.get(), snapshots.get(), snapshot_every, energy_csv);
-
-    const double P        = s.source.momentum;
-    const double t_source = time_function ? time_function->end_time() : 0.0;
-    double       reference_energy = 0, body_work = 0;
-    RunSummary   summary;
+    summary           = RunSummary();
     summary.time_step = dt;
-    const unsigned long checkpoint_every =
-      s.checkpoint_interval > 0
-        ? std::max<unsigned long>(1, std::llround(s.checkpoint_interval / dt))
-        : 0;
+    reference_energy = body_work = 0;
+
+    // The stepper, and the steps with an energy budget and an energy.csv row:
+    // the leapfrog's at the caller's observer, the receivers' samples and the
+    // last step; Newmark's after every step, a row at the samples.
+    const unsigned sample = s.receivers.sample_every, every = observe_every;
+    const bool     obs    = static_cast<bool>(observer), with_out = out != nullptr;
+    std::unique_ptr<Stepper<WaveState>> stepper;
+    Schedule                            energy, rows;
+    if (s.scheme == "implicit")
+      {
+        stepper = std::make_unique<Implicit>(*this);
+        energy  = Schedule::every(1);
+        rows    = Schedule::every(sample);
+      }
+    else
+      {
+        energy = Schedule::when([=](unsigned long k) {
+                   return (obs && k % every == 0) || (with_out && (k - 1) % sample == 0);
+                 }).or_at(n_steps);
+        rows    = energy;
+        stepper = std::make_unique<Leapfrog>(*this, energy);
+      }
     const unsigned long start =
-      out && s.checkpoint_resume
-        ? resume(*out, receivers.get(), snapshots.get(), energy_csv, reference_energy,
-                 body_work, summary)
-        : 0;
-    Progress progress("wave", n_steps, verbose && out, s.progress_interval, start);
+      out && s.checkpoint_resume ? resume(*out, receivers.get(), snapshots.get(), energy_csv) : 0;
+    if (start == 0) // the state at t = 0
+      {
+        if (receivers && newmark)
+          {
+            VectorType a0; // (the receivers' acceleration at rest)
+            op->initialize_dof_vector(a0);
+            u.update_ghost_values();
+            v.update_ghost_values();
+            receivers->record(0, dt, u, v, a0);
+            u.zero_out_ghost_values();
+            v.zero_out_ghost_values();
+          }
+        if (snapshots)
+          snapshots->write(0, u, v);
+      }
+    TimeLoop<WaveState> loop(n_steps, dt);
+    observe(loop, out, receivers.get(), snapshots.get(), energy_csv, energy, rows);
+    Progress progress(newmark ? "wave (implicit)" : "wave", n_steps, verbose && out,
+                      s.progress_interval, start);
+    loop.progress(progress);
     // A signal during the stepping only sets a flag, polled after each step.
     std::unique_ptr<InterruptPolling> polling;
     if (out)
       polling = std::make_unique<InterruptPolling>();
     Timer timer;
-    for (unsigned long n = start; n < n_steps; ++n)
-      {
-        const double t = n * dt;
-        if (receivers && receivers->due(n, dt))
-          {
-            u.update_ghost_values();
-            v.update_ghost_values();
-            receivers->before_step(n, dt, u, v);
-            u.zero_out_ghost_values();
-            v.zero_out_ghost_values();
-          }
-        if (snapshots && n % snapshot_every == 0)
-          snapshots->write(t, u, v);
-        const bool energy_step =
-          (observer && (n + 1) % observe_every == 0) ||
-          (out && n % s.receivers.sample_every == 0) || n + 1 == n_steps;
-        op->request_stored_energy(energy_step);
-
-        // Impulse of this step: the contact force of the projectile at u_n
-        // times dt, or P (S(t + dt/2) - S(t - dt/2)); its work is
-        // I_n b . (v_{n-1/2} + v_{n+1/2}) / 2.
-        double I_n = 0, bv_before = 0;
-        if (projectile)
-          {
-            const auto   ub = patch_dots(u, v);
-            const double F  = projectile->force(ub[0]);
-            projectile->advance(F, dt);
-            I_n       = dt * F;
-            bv_before = ub[1];
-          }
-        else if (time_function && t - 0.5 * dt < t_source)
-          {
-            I_n = P * (time_function->cumulative(t + 0.5 * dt) -
-                       time_function->cumulative(t - 0.5 * dt));
-            if (I_n != 0)
-              bv_before = patch_dots(v, v)[0];
-          }
-        if (I_n != 0)
-          {
-            for (unsigned k = 0; k < load.dofs.size(); ++k)
-              v.local_element(load.dofs[k]) +=
-                I_n * load.values[k] * inv_mass.local_element(load.dofs[k]);
-            for (unsigned d = 0; d < 3; ++d)
-              impulse[d] += I_n * load.total[d];
-          }
-        for (const auto &[F, g] : body_forces)
-          {
-            const double gn = dt * g(t);
-            body_work += 0.5 * gn * (F * v); // with the velocity after the step below
-            for (unsigned i = 0; i < v.locally_owned_size(); ++i)
-              v.local_element(i) += gn * inv_mass.local_element(i) * F.local_element(i);
-            body_work -= 0.5 * gn * (F * v);
-          }
-        op->leapfrog_step(u, v, ku, inv_mass, dt);
-        if (I_n != 0)
-          source_work += I_n * 0.5 * (bv_before + patch_dots(v, v)[0]);
-        for (const auto &[F, g] : body_forces)
-          body_work += 0.5 * dt * g(t) * (F * v);
-
-        if (receivers && receivers->due(n, dt))
-          {
-            v.update_ghost_values();
-            receivers->after_step(n, dt, v);
-            v.zero_out_ghost_values();
-          }
-        if (energy_step)
-          {
-            StepInfo info;
-            info.step = n + 1;
-            info.time = t + dt;
-            energies(I_n, dt, body_work, info);
-            if (s.rheology.plastic)
-              check_plastic_state();
-            if (!std::isfinite(info.discrete))
-              {
-                std::ostringstream os;
-                os << "The solution became NaN at step " << n + 1 << ", t = " << t + dt
-                   << " s. Hint: reduce Wave/Time stepping/Safety factor or the "
-                      "time step, and check the mesh for badly shaped cells.";
-                throw RunError(os.str());
-              }
-            // Blow-up: the energy more than doubles after the last step with
-            // a source impulse (no source can add energy then).
-            if (I_n != 0 || !body_forces.empty())
-              reference_energy = 0;
-            else if (reference_energy == 0)
-              reference_energy = std::abs(info.discrete);
-            else if (std::abs(info.discrete) > 2 * reference_energy + 1e-300)
-              {
-                std::ostringstream os;
-                os << "Energy blow-up at step " << n + 1 << ", t = " << t + dt
-                   << " s: the discrete energy grew from " << reference_energy
-                   << " J to " << info.discrete
-                   << " J after the source ended. Hint: reduce Wave/Time "
-                      "stepping/Safety factor or the time step.";
-                throw RunError(os.str());
-              }
-            if (observer && (n + 1) % observe_every == 0)
-              observer(info);
-            record(info, t + 0.5 * dt, out ? &energy_csv : nullptr, summary, &energy_rows);
-          }
-        progress.update(n + 1, t + dt);
-        // Checkpoints after a whole step: at the interval and at a signal
-        // (every rank agrees on it), never after the last step.
-        if (out && n + 1 < n_steps)
-          {
-            const int  signal   = agreed_interrupt_signal(comm);
-            const bool periodic = checkpoint_every && (n + 1) % checkpoint_every == 0;
-            if (periodic || (signal && s.checkpoint_at_signal))
-              {
-                Timer w;
-                write_checkpoint(out->directory(), out->parameter_hash(),
-                                 checkpoint_state(n + 1, receivers.get(), snapshots.get(),
-                                                  reference_energy, body_work, summary),
-                                 comm);
-                if (verbose)
-                  std::cout << "wave: checkpoint of step " << n + 1 << " (t = " << t + dt
-                            << " s) written to " << checkpoint_index(out->directory()) << " in "
-                            << w.wall_time() << " s" << std::endl;
-              }
-            if (signal)
-              {
-                std::ostringstream os;
-                os << "interrupted by signal " << signal
-                   << (signal == 15 ? " (SIGTERM)" : signal == 2 ? " (SIGINT)" : "")
-                   << ": the wave stage stopped after step " << n + 1 << " of " << n_steps
-                   << " (t = " << t + dt << " s); "
-                   << (s.checkpoint_at_signal
-                         ? "checkpoint written to " + checkpoint_index(out->directory()) +
-                             ": rerun the same command to continue"
-                         : std::string("no checkpoint written at the signal (Wave/Checkpoint/"
-                                       "At signal = false): a rerun continues from the last "
-                                       "periodic checkpoint, if any"));
-                throw Interrupted(os.str());
-              }
-          }
-      }
+    loop.run(*stepper, start);
     timer.stop();
     summary.steps     = n_steps;
     summary.wall_time = timer.wall_time();
     // (the steps of this run: a resumed run did fewer)
     summary.dof_updates_per_second =
       double(n_steps - start) * dof_handler.n_dofs() / std::max(summary.wall_time, 1e-30);
-    summary.impulse = impulse;
+    // Newmark: the momentum is the impulse applied (internal forces sum to zero).
+    summary.impulse = newmark ? summary.last.momentum : impulse;
     if (projectile)
       {
         summary.projectile_velocity = projectile->velocity();
         summary.projectile_energy   = projectile->energy(patch_dots(u, u)[0]);
       }
-
-    if (out && snapshots && n_steps % snapshot_every == 0)
-      snapshots->write(n_steps * dt, u, v);
+    if (newmark && verbose && out)
+      std::cout << "wave: " << n_steps - start << " implicit steps, "
+                << newmark->cg_iterations() << " CG iterations in all ("
+                << double(newmark->cg_iterations()) / std::max<unsigned long>(1, n_steps - start)
+                << " per step), " << summary.wall_time << " s" << std::endl;
     polling.reset();
     write_results(out, receivers.get(), summary, energy_csv);
     if (out)
@@ -871,10 +1088,17 @@ namespace cocoa::wave
     return summary;
   }
 
+  std::vector<VectorType *>
+  WaveSolver::Impl::state_fields()
+  {
+    if (newmark)
+      return {&u, &v, &newmark->acceleration()};
+    return {&u, &v};
+  }
+
   CheckpointState
   WaveSolver::Impl::checkpoint_state(unsigned long steps, const ReceiverSet *receivers,
-                                     const SnapshotWriter *snapshots, double reference_energy,
-                                     double body_work, const RunSummary &summary) const
+                                     const SnapshotWriter *snapshots)
   {
     CheckpointState st;
     st.step   = steps;
@@ -909,24 +1133,31 @@ namespace cocoa::wave
   }
 
   CellRecords
-  WaveSolver::Impl::cell_dof_records() const
+  WaveSolver::Impl::cell_dof_records()
   {
     // Copies with their ghost entries up to date: every dof of an owned cell.
-    VectorType ug(u), vg(v);
-    ug.update_ghost_values();
-    vg.update_ghost_values();
+    // (Reserved: deal.II's vector copy constructor, which a reallocation
+    // would use, copies the owned entries only.)
+    const auto              state = state_fields();
+    std::vector<VectorType> fields;
+    fields.reserve(state.size());
+    for (const VectorType *x : state)
+      fields.emplace_back(*x);
+    for (const VectorType &x : fields)
+      x.update_ghost_values();
     const unsigned      n = dof_handler.get_fe().n_dofs_per_cell();
     CellRecords         r;
-    std::vector<double> values(2 * n);
+    std::vector<double> values(fields.size() * n);
     r.width = values.size();
-    Vector<double> cu(n), cv(n);
+    Vector<double> local(n);
     for (const auto &cell : dof_handler.active_cell_iterators())
       if (cell->is_locally_owned())
         {
-          cell->get_dof_values(ug, cu);
-          cell->get_dof_values(vg, cv);
-          std::copy(cu.begin(), cu.end(), values.begin());
-          std::copy(cv.begin(), cv.end(), values.begin() + n);
+          for (std::size_t f = 0; f < fields.size(); ++f)
+            {
+              cell->get_dof_values(fields[f], local);
+              std::copy(local.begin(), local.end(), values.begin() + f * n);
+            }
           r.add(cell->id().to_binary<3>(), values.data());
         }
     return r;
@@ -935,11 +1166,14 @@ namespace cocoa::wave
   void
   WaveSolver::Impl::load_cell_dofs(const CellLookup &cells)
   {
-    const unsigned n = dof_handler.get_fe().n_dofs_per_cell();
-    if (cells.width() != 2 * n)
-      throw std::runtime_error("its dof values have " + std::to_string(cells.width() / 2) +
-                               " values per cell where this mesh has " + std::to_string(n) +
-                               " (another degree)");
+    const unsigned n      = dof_handler.get_fe().n_dofs_per_cell();
+    const auto     fields = state_fields();
+    if (cells.width() != fields.size() * n)
+      throw std::runtime_error(
+        "its dof values have " + std::to_string(cells.width()) +
+        " values per cell where this run has " + std::to_string(fields.size() * n) + " (" +
+        std::to_string(fields.size()) + " fields of " + std::to_string(n) +
+        " dofs: another degree or time-stepping scheme)");
     const auto &                         owned = *u.get_partitioner();
     std::vector<types::global_dof_index> dofs(n);
     std::vector<char>                    set(u.locally_owned_size(), 0);
@@ -955,9 +1189,9 @@ namespace cocoa::wave
             if (owned.in_local_range(dofs[i]))
               {
                 const auto k = owned.global_to_local(dofs[i]);
-                u.local_element(k) = r[i];
-                v.local_element(k) = r[n + i];
-                set[k]             = 1;
+                for (std::size_t f = 0; f < fields.size(); ++f)
+                  fields[f]->local_element(k) = r[f * n + i];
+                set[k] = 1;
               }
         }
     if (std::find(set.begin(), set.end(), 0) != set.end())
@@ -966,8 +1200,7 @@ namespace cocoa::wave
 
   unsigned long
   WaveSolver::Impl::resume(OutputDirectory &out, ReceiverSet *receivers,
-                           SnapshotWriter *snapshots, CsvWriter &energy_csv,
-                           double &reference_energy, double &body_work, RunSummary &summary)
+                           SnapshotWriter *snapshots, CsvWriter &energy_csv)
   {
     std::vector<CheckpointState> parts;
     bool                         same = false;
@@ -1166,91 +1399,6 @@ namespace cocoa::wave
                     << " m/s (restitution " << -projectile->velocity() / projectile->initial_speed()
                     << ")" << std::endl;
       }
-  }
-
-  RunSummary
-  WaveSolver::Impl::run_implicit(OutputDirectory *out, ReceiverSet *receivers,
-                                 SnapshotWriter *snapshots, unsigned long snapshot_every,
-                                 CsvWriter &energy_csv)
-  {
-    if (!body_forces.empty())
-      throw std::logic_error("the implicit scheme takes no body forces");
-    NewmarkProblem problem{mapping,  dof_handler,  constraints,
-                           material_fn, *op,       mass,
-                           time_function ? &load : nullptr, time_function.get(),
-                           s.source.momentum, dt, s.end_time};
-    NewmarkSettings ns;
-    ns.backend        = s.implicit.backend;
-    ns.preconditioner = s.implicit.preconditioner;
-    ns.tolerance      = s.implicit.tolerance;
-    if (receivers)
-      {
-        // The state at t = 0.
-        VectorType a0;
-        op->initialize_dof_vector(a0);
-        u.update_ghost_values();
-        v.update_ghost_values();
-        receivers->record(0, dt, u, v, a0);
-        u.zero_out_ghost_values();
-        v.zero_out_ghost_values();
-      }
-    // Work of the load with the trapezoidal rule of average acceleration,
-    // (f_n + f_{n+1}) / 2 . (u_{n+1} - u_n), under which Newmark conserves
-    // the energy exactly; the force is the impulse of the step over dt.
-    auto force = [&](double t) {
-      return time_function ? s.source.momentum *
-                               (time_function->cumulative(t + 0.5 * dt) -
-                                time_function->cumulative(t - 0.5 * dt)) /
-                               dt
-                           : 0.0;
-    };
-    double     bu_old = patch_dots(u, u)[0];
-    RunSummary summary;
-    summary.time_step = dt;
-    const auto result = run_newmark(
-      problem, ns, u, v,
-      [&](unsigned long step, double t, const VectorType &uu, const VectorType &vv,
-          const VectorType &aa, double energy) {
-        if (receivers)
-          receivers->record(step, dt, uu, vv, aa);
-        if (snapshots && step % snapshot_every == 0)
-          snapshots->write(t, uu, vv);
-        const auto bu = patch_dots(uu, uu)[0];
-        source_work += 0.5 * (force(t - dt) + force(t)) * (bu - bu_old);
-        bu_old = bu;
-        StepInfo info;
-        info.step = step;
-        info.time = t;
-        double kin = 0;
-        Vec3   p   = {{0, 0, 0}};
-        for (unsigned i = 0; i < vv.locally_owned_size(); ++i)
-          if (inv_mass.local_element(i) > 0)
-            {
-              p[component[i]] += mass.local_element(i) * vv.local_element(i);
-              kin += 0.5 * mass.local_element(i) * vv.local_element(i) * vv.local_element(i);
-            }
-        double sums[4] = {kin, p[0], p[1], p[2]};
-        Utilities::MPI::sum(ArrayView<const double>(sums, 4), comm, ArrayView<double>(sums, 4));
-        info.kinetic = info.kinetic_half = sums[0];
-        info.strain = info.stored = energy - sums[0];
-        info.discrete    = energy;
-        info.source_work = source_work;
-        info.balance     = source_work - energy;
-        info.momentum    = {{sums[1], sums[2], sums[3]}};
-        info.impulse     = info.momentum; // internal forces sum to zero
-        summary.impulse  = info.momentum;
-        if (observer && step % observe_every == 0)
-          observer(info);
-        record(info, t, out && step % s.receivers.sample_every == 0 ? &energy_csv : nullptr,
-               summary);
-      },
-      verbose && out);
-    summary.steps     = result.steps;
-    summary.wall_time = result.wall_time;
-    summary.dof_updates_per_second =
-      double(result.steps) * dof_handler.n_dofs() / std::max(result.wall_time, 1e-30);
-    write_results(out, receivers, summary, energy_csv);
-    return summary;
   }
 
   WaveSolver::WaveSolver(const WaveSettings &settings, MPI_Comm comm,

@@ -6,6 +6,7 @@ cocoa_unit_test(NAME integrity SOURCES test_integrity.cc LIBS cocoa_common)
 cocoa_unit_test(NAME progress SOURCES test_progress.cc LIBS cocoa_common)
 cocoa_unit_test(NAME xdmf SOURCES test_xdmf.cc LIBS cocoa_common)
 cocoa_unit_test(NAME kernels_shared SOURCES test_kernels_shared.cc LIBS cocoa_common)
+cocoa_unit_test(NAME time_loop SOURCES test_time_loop.cc LIBS cocoa_common)
 
 # tools/cocoapy, the readers of every tools/ script.
 cocoa_script_test(NAME tools.cocoapy COMMAND ${COCOA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_cocoapy.py)

@@ -27,6 +27,10 @@ cocoa_script_test(NAME wave.ranks NP 2
 cocoa_script_test(NAME wave.checkpoint NP 2
   COMMAND ${COCOA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_checkpoint.py)
 set_tests_properties(wave.checkpoint PROPERTIES TIMEOUT 300)
+# The same for the implicit (Newmark) scheme: its acceleration checkpointed too.
+cocoa_script_test(NAME wave.checkpoint_implicit NP 2
+  COMMAND ${COCOA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_checkpoint.py --implicit)
+set_tests_properties(wave.checkpoint_implicit PROPERTIES TIMEOUT 300)
 
 # A .prm + expected output test (regression guard at a stated tolerance:
 # the per-theta-bin metrics to 1e-7 relative).

@@ -29,6 +29,11 @@ cross-section histories, the energy tally and the snapshots), on 2 ranks:
 - the comparison itself sees a change of one value by one ulp in
   cross_section.h5 and of one byte in a snapshot (so that it can fail).
 
+`check_checkpoint.py --implicit` runs the same checks on the implicit scheme
+(Newmark: elastic, no attenuation, prescribed traction, its acceleration in
+the checkpoint as well; time step 5 ms, CG to 1e-13; another rank count to
+1e-11: CG's answer on another partition differs within its tolerance).
+
 `check_checkpoint.py --compare OUT REF` runs the comparison alone on two
 wave output folders (exit code 0: equal)."""
 import glob
@@ -54,6 +59,11 @@ SETS = ["Wave/Material/Rheology=elastoplastic", "Wave/Attenuation/Model=constant
         "Wave/Attenuation/Qp=20", "Wave/Attenuation/Qs=10",
         "Wave/Source/Model=projectile contact", "Wave/Time stepping/End time=1.2",
         "Wave/Receivers/Cross-section times=0.05, 0.3, 0.9", "Wave/Checkpoint/Interval=0.1"]
+IMPLICIT = "--implicit" in sys.argv
+if IMPLICIT:
+    SETS = ["Wave/Time stepping/Scheme=implicit", "Wave/Time stepping/Time step=0.005",
+            "Wave/Time stepping/Implicit/Tolerance=1e-13", "Wave/Time stepping/End time=1.2",
+            "Wave/Receivers/Cross-section times=0.05, 0.3, 0.9", "Wave/Checkpoint/Interval=0.1"]
 SECTION_TIMES = [0.05, 0.3, 0.9]
 # Results compared byte for byte (the snapshots and wave_summary.json: see below).
 FILES = ["surface_history.h5", "cross_section.h5", "surface_summary.csv", "theta_bins.csv",
@@ -231,7 +241,7 @@ def leftovers(out):
 
 
 def fresh(name):
-    out = os.path.abspath(f"checkpoint_{name}")
+    out = os.path.abspath(f"checkpoint{'_implicit' if IMPLICIT else ''}_{name}")
     shutil.rmtree(out, ignore_errors=True)
     return out
 
@@ -330,7 +340,7 @@ expect("a damaged checkpoint: the message names the file",
 # for bit: the sums run in another order. The difference between the
 # uninterrupted 1- and 2-rank runs is printed beside it, as the scale of
 # that round-off.
-TOLERANCE = 1e-12
+TOLERANCE = 1e-11 if IMPLICIT else 1e-12
 ref1 = fresh("reference_1rank")
 rc, log = run(ref1, 1)
 expect("the 1-rank reference completes", rc == 0, log)

@@ -1,0 +1,243 @@
+// One time loop for every time-stepping stage (issue 15, item 1).
+//
+// A Stepper advances its state by one step. Observers read that state at
+// their moments and never change it (they see it const): before a step
+// (the state at t_n), after it (at t_{n+1}). After each whole step the loop
+// reports progress and, before the last step, polls for a signal; a
+// checkpoint writer runs at its schedule and at a signal, and then the
+// stage's stop handler ends the run (it throws). A restart runs the loop
+// from the step its checkpoint holds; the schedules count whole steps from
+// the start of the run, so a resumed run observes at the same steps as an
+// uninterrupted one.
+//
+// Order within step n -> n+1: the before-step observers due at n (in the
+// order they were added), Stepper::advance, the after-step observers due at
+// n+1, the progress line, then (if n+1 is not the last step) the signal
+// poll, the checkpoint (due at n+1 or at a signal) and the stop handler
+// (at a signal).
+#pragma once
+
+#include "common/progress.h"
+
+#include <cmath>
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace cocoa
+{
+  /// Where a run stands: @p step whole steps done, simulated time @p time
+  /// = t_0 + step x dt [s].
+  struct LoopClock
+  {
+    unsigned long step = 0;
+    double        time = 0;
+  };
+
+  /// The steps (counted from the run's start) at which something happens.
+  class Schedule
+  {
+  public:
+    /// Never.
+    Schedule() = default;
+
+    /// At the steps that are multiples of @p k (0 included); never if k = 0.
+    static Schedule
+    every(unsigned long k)
+    {
+      if (k == 0)
+        return {};
+      return when([k](unsigned long n) { return n % k == 0; });
+    }
+
+    /// Every round(@p interval / @p dt) steps (at least 1); never if the
+    /// interval is not positive.
+    static Schedule
+    interval(double interval, double dt)
+    {
+      if (!(interval > 0))
+        return {};
+      const long long k = std::llround(interval / dt);
+      return every(k < 1 ? 1 : static_cast<unsigned long>(k));
+    }
+
+    /// At the steps where @p due is true.
+    static Schedule
+    when(std::function<bool(unsigned long)> due)
+    {
+      Schedule s;
+      s.predicate = std::move(due);
+      return s;
+    }
+
+    /// Also at step @p n (for example the last one).
+    Schedule
+    or_at(unsigned long n) const
+    {
+      auto p = predicate;
+      return when([p, n](unsigned long k) { return k == n || (p && p(k)); });
+    }
+
+    bool
+    due(unsigned long step) const
+    {
+      return predicate && predicate(step);
+    }
+
+    /// False for a schedule that is never due.
+    bool
+    active() const
+    {
+      return static_cast<bool>(predicate);
+    }
+
+  private:
+    std::function<bool(unsigned long)> predicate;
+  };
+
+  /// Advances a state by one time step.
+  template <typename State>
+  class Stepper
+  {
+  public:
+    virtual ~Stepper() = default;
+
+    /// From step @p now.step (at @p now.time) to the next, over @p dt.
+    virtual void
+    advance(const LoopClock &now, double dt) = 0;
+
+    /// The state as the observers see it.
+    virtual const State &
+    state() const = 0;
+  };
+
+  template <typename State>
+  class TimeLoop
+  {
+  public:
+    using Observer = std::function<void(const LoopClock &, const State &)>;
+
+    /// @p n_steps steps of @p dt [s] from @p t0 [s].
+    TimeLoop(unsigned long n_steps, double dt, double t0 = 0)
+      : n_steps(n_steps)
+      , dt(dt)
+      , t0(t0)
+    {}
+
+    /// @p observe reads the state at t_n before the steps n in @p when.
+    TimeLoop &
+    before_step(Schedule when, Observer observe)
+    {
+      before.push_back({std::move(when), std::move(observe)});
+      return *this;
+    }
+
+    /// @p observe reads the state at t_{n+1} after the steps whose end n+1
+    /// is in @p when.
+    TimeLoop &
+    after_step(Schedule when, Observer observe)
+    {
+      after.push_back({std::move(when), std::move(observe)});
+      return *this;
+    }
+
+    /// @p write saves the state after the whole steps in @p when and, if
+    /// @p at_signal, after the step at which a signal arrived; never after
+    /// the last step (the run's results follow it).
+    TimeLoop &
+    checkpoint(Schedule when, bool at_signal, Observer write)
+    {
+      checkpoints.push_back({std::move(when), std::move(write)});
+      checkpoint_at_signal = checkpoint_at_signal || at_signal;
+      return *this;
+    }
+
+    /// @p poll returns the signal received (0: none; it must give every
+    /// process of the stage the same answer), polled after every whole step
+    /// but the last; at a signal @p stop is called after the checkpoint and
+    /// must end the run (throw).
+    TimeLoop &
+    interrupt(std::function<int()> poll, std::function<void(int, const LoopClock &)> stop)
+    {
+      poll_signal = std::move(poll);
+      stop_at     = std::move(stop);
+      return *this;
+    }
+
+    /// A progress line after each step (@p extra appended, if given).
+    TimeLoop &
+    progress(Progress &p, std::function<std::string(const State &)> extra = {})
+    {
+      progress_line  = &p;
+      progress_extra = std::move(extra);
+      return *this;
+    }
+
+    /// Run the steps from @p first (a restart: the steps its checkpoint
+    /// holds) to the end; returns the steps done in this call.
+    unsigned long
+    run(Stepper<State> &stepper, unsigned long first = 0)
+    {
+      if (first > n_steps)
+        throw std::logic_error("TimeLoop: the restart step lies after the last step");
+      for (unsigned long n = first; n < n_steps; ++n)
+        {
+          const LoopClock now = {n, clock_time(n)};
+          for (const auto &o : before)
+            if (o.when.due(n))
+              o.observe(now, stepper.state());
+          stepper.advance(now, dt);
+          const LoopClock next = {n + 1, clock_time(n + 1)};
+          for (const auto &o : after)
+            if (o.when.due(n + 1))
+              o.observe(next, stepper.state());
+          if (progress_line)
+            progress_line->update(next.step, next.time,
+                                  progress_extra ? progress_extra(stepper.state()) : "");
+          if (n + 1 < n_steps)
+            {
+              const int signal = poll_signal ? poll_signal() : 0;
+              for (const auto &c : checkpoints)
+                if (c.when.due(n + 1) || (signal && checkpoint_at_signal))
+                  c.observe(next, stepper.state());
+              if (signal && stop_at)
+                {
+                  stop_at(signal, next);
+                  throw std::logic_error("TimeLoop: the stop handler returned");
+                }
+            }
+        }
+      return n_steps - first;
+    }
+
+    /// t_0 + n dt [s].
+    double
+    clock_time(unsigned long n) const
+    {
+      return t0 + static_cast<double>(n) * dt;
+    }
+
+    unsigned long
+    steps() const
+    {
+      return n_steps;
+    }
+
+  private:
+    struct Scheduled
+    {
+      Schedule when;
+      Observer observe;
+    };
+    unsigned long                               n_steps;
+    double                                      dt, t0;
+    std::vector<Scheduled>                      before, after, checkpoints;
+    bool                                        checkpoint_at_signal = false;
+    std::function<int()>                        poll_signal;
+    std::function<void(int, const LoopClock &)> stop_at;
+    Progress                                   *progress_line = nullptr;
+    std::function<std::string(const State &)>   progress_extra;
+  };
+} // namespace cocoa

@@ -12,9 +12,11 @@
 //
 // Order within step n -> n+1: the before-step observers due at n (in the
 // order they were added), Stepper::advance, the after-step observers due at
-// n+1, the progress line, then (if n+1 is not the last step) the signal
-// poll, the checkpoint (due at n+1 or at a signal) and the stop handler
-// (at a signal).
+// n+1, the progress line, then (unless n+1 is the last step or the stepper
+// finished) the signal poll, the checkpoint (due at n+1 or at a signal,
+// then Stepper::checkpointed) and the stop handler (at a signal). A
+// BatchStepper (the DEM's, one parallel region for many steps) takes the
+// steps itself and hands back after each for the same after-step work.
 #pragma once
 
 #include "common/progress.h"
@@ -111,6 +113,41 @@ namespace cocoa
     /// The state as the observers see it.
     virtual const State &
     state() const = 0;
+
+    /// True once the stepper's own end criterion holds: the loop ends after
+    /// this step (no signal poll, no checkpoint after it).
+    virtual bool
+    finished() const
+    {
+      return false;
+    }
+
+    /// Called after a checkpoint of the current step was written: a stepper
+    /// whose continued run must equal a resumed one resets here what a
+    /// restart starts afresh (for example a neighbour list).
+    virtual void
+    checkpointed()
+    {}
+  };
+
+  /// A stepper that takes many steps in one call (for example in one
+  /// parallel region) and calls @p step_done after each step with the clock
+  /// after it: the loop's after-step work runs there; it returns false when
+  /// the run ends (the stepper then returns). Exceptions thrown by
+  /// @p step_done must leave advance_steps.
+  template <typename State>
+  class BatchStepper : public Stepper<State>
+  {
+  public:
+    virtual void
+    advance_steps(const LoopClock &now, unsigned long n, double dt,
+                  const std::function<bool(const LoopClock &)> &step_done) = 0;
+
+    void
+    advance(const LoopClock &now, double dt) override
+    {
+      advance_steps(now, 1, dt, [](const LoopClock &) { return false; });
+    }
   };
 
   template <typename State>
@@ -166,50 +203,57 @@ namespace cocoa
       return *this;
     }
 
-    /// A progress line after each step (@p extra appended, if given).
+    /// A progress line after the steps in @p when (@p extra appended, if
+    /// given; Progress itself prints at most every so many seconds).
     TimeLoop &
-    progress(Progress &p, std::function<std::string(const State &)> extra = {})
+    progress(Progress &p, std::function<std::string(const State &)> extra = {},
+             Schedule when = Schedule::every(1))
     {
       progress_line  = &p;
       progress_extra = std::move(extra);
+      progress_when  = std::move(when);
       return *this;
     }
 
     /// Run the steps from @p first (a restart: the steps its checkpoint
-    /// holds) to the end; returns the steps done in this call.
+    /// holds) to the end or until the stepper finished; returns the steps
+    /// done in this call.
     unsigned long
     run(Stepper<State> &stepper, unsigned long first = 0)
     {
-      if (first > n_steps)
-        throw std::logic_error("TimeLoop: the restart step lies after the last step");
-      for (unsigned long n = first; n < n_steps; ++n)
+      check_start(first);
+      unsigned long n = first;
+      while (n < n_steps)
         {
           const LoopClock now = {n, clock_time(n)};
           for (const auto &o : before)
             if (o.when.due(n))
               o.observe(now, stepper.state());
           stepper.advance(now, dt);
-          const LoopClock next = {n + 1, clock_time(n + 1)};
-          for (const auto &o : after)
-            if (o.when.due(n + 1))
-              o.observe(next, stepper.state());
-          if (progress_line)
-            progress_line->update(next.step, next.time,
-                                  progress_extra ? progress_extra(stepper.state()) : "");
-          if (n + 1 < n_steps)
-            {
-              const int signal = poll_signal ? poll_signal() : 0;
-              for (const auto &c : checkpoints)
-                if (c.when.due(n + 1) || (signal && checkpoint_at_signal))
-                  c.observe(next, stepper.state());
-              if (signal && stop_at)
-                {
-                  stop_at(signal, next);
-                  throw std::logic_error("TimeLoop: the stop handler returned");
-                }
-            }
+          ++n;
+          if (!step_done({n, clock_time(n)}, stepper))
+            break;
         }
-      return n_steps - first;
+      return n - first;
+    }
+
+    /// The same with a stepper that takes many steps per call; its clock
+    /// (step and time after each step) is the stepper's. No before-step
+    /// observers.
+    unsigned long
+    run(BatchStepper<State> &stepper, unsigned long first = 0)
+    {
+      check_start(first);
+      if (!before.empty())
+        throw std::logic_error("TimeLoop: a batch stepper takes no before-step observers");
+      unsigned long last = first;
+      if (first < n_steps)
+        stepper.advance_steps({first, clock_time(first)}, n_steps - first, dt,
+                              [&](const LoopClock &next) {
+                                last = next.step;
+                                return step_done(next, stepper);
+                              });
+      return last - first;
     }
 
     /// t_0 + n dt [s].
@@ -226,6 +270,46 @@ namespace cocoa
     }
 
   private:
+    void
+    check_start(unsigned long first) const
+    {
+      if (first > n_steps)
+        throw std::logic_error("TimeLoop: the restart step lies after the last step");
+    }
+
+    /// What follows a step, with the clock after it: the after-step
+    /// observers, the progress line; unless the stepper finished or this
+    /// was the last step, the signal poll, the checkpoints and the stop.
+    /// Returns false when the run ends here.
+    bool
+    step_done(const LoopClock &next, Stepper<State> &stepper)
+    {
+      for (const auto &o : after)
+        if (o.when.due(next.step))
+          o.observe(next, stepper.state());
+      if (progress_line && progress_when.due(next.step))
+        progress_line->update(next.step, next.time,
+                              progress_extra ? progress_extra(stepper.state()) : "");
+      if (stepper.finished() || next.step >= n_steps)
+        return false;
+      const int signal  = poll_signal ? poll_signal() : 0;
+      bool      written = false;
+      for (const auto &c : checkpoints)
+        if (c.when.due(next.step) || (signal && checkpoint_at_signal))
+          {
+            c.observe(next, stepper.state());
+            written = true;
+          }
+      if (written)
+        stepper.checkpointed();
+      if (signal && stop_at)
+        {
+          stop_at(signal, next);
+          throw std::logic_error("TimeLoop: the stop handler returned");
+        }
+      return true;
+    }
+
     struct Scheduled
     {
       Schedule when;
@@ -239,5 +323,6 @@ namespace cocoa
     std::function<void(int, const LoopClock &)> stop_at;
     Progress                                   *progress_line = nullptr;
     std::function<std::string(const State &)>   progress_extra;
+    Schedule                                    progress_when;
   };
 } // namespace cocoa

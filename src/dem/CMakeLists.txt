@@ -8,6 +8,7 @@ add_library(cocoa_dem STATIC
   aggregate_stiffness.cc
   box_config.cc
   box_run.cc
+  box_stepper.cc
   checkpoint.cc
   floor_table.cc
   grain_receivers.cc

@@ -42,7 +42,7 @@ namespace cocoa::dem
       h5.write("contacts", co, "-");
       std::vector<std::uint32_t> ids;
       std::vector<Vec3>          springs;
-      const_cast<Simulation &>(sim).neighbours().springs_by_id(p, ids, springs);
+      sim.neighbours().springs_by_id(p, ids, springs);
       h5.write("springs/ids", std::vector<double>(ids.begin(), ids.end()), {springs.size(), 2}, "-");
       h5.write("springs/spring", flatten(springs), {springs.size(), 3}, "m");
       h5.write("p0", {s.p0.x, s.p0.y, s.p0.z}, "kg m/s");

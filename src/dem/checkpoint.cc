@@ -65,7 +65,7 @@ namespace cocoa::dem
       h5.write("wall_history", flatten(p.wall_history), {n, p.n_walls, 3}, "m");
       std::vector<std::uint32_t> ids;
       std::vector<Vec3>          springs;
-      const_cast<Simulation &>(sim).neighbours().springs_by_id(p, ids, springs);
+      sim.neighbours().springs_by_id(p, ids, springs);
       h5.write("springs/ids", as_double(ids), {springs.size(), 2}, "-");
       h5.write("springs/spring", flatten(springs), {springs.size(), 3}, "m");
       std::vector<double> rows;

@@ -123,6 +123,11 @@ namespace cocoa::dem
     {
       return list;
     }
+    const NeighbourList &
+    neighbours() const
+    {
+      return list;
+    }
     const SimulationSettings &
     config() const
     {

@@ -107,6 +107,9 @@ namespace cocoa::wave
     RunSummary run(OutputDirectory *out);
     /// The initial state of set_initial_state() (u_0, v_{-1/2}).
     void set_initial_fields();
+    /// The receivers and (at a snapshot interval) the snapshot writer of a run.
+    void open_outputs(OutputDirectory &out, std::unique_ptr<ReceiverSet> &receivers,
+                      std::unique_ptr<SnapshotWriter> &snapshots);
     /// The steppers of the two schemes (each advances u and v in place).
     class Leapfrog;
     class Implicit;
@@ -987,6 +990,22 @@ namespace cocoa::wave
                    });
   }
 
+  void
+  WaveSolver::Impl::open_outputs(OutputDirectory &out, std::unique_ptr<ReceiverSet> &receivers,
+                                 std::unique_ptr<SnapshotWriter> &snapshots)
+  {
+    Timer t_rec;
+    receivers = std::make_unique<ReceiverSet>(s, *shape, mapping, dof_handler, constraints);
+    if (verbose)
+      std::cout << "wave: receivers located (" << t_rec.wall_time() << " s)" << std::endl;
+    if (s.output.snapshot_interval > 0)
+      snapshots = std::make_unique<SnapshotWriter>(
+        mapping, dof_handler, constraints, out.path("snapshots"),
+        s.output.snapshot_subdivisions ? s.output.snapshot_subdivisions : s.degree);
+    if (verbose)
+      std::cout << "wave: " << receivers->n_receivers() << " receivers" << std::endl;
+  }
+
   RunSummary
   WaveSolver::Impl::run(OutputDirectory *out)
   {
@@ -998,18 +1017,7 @@ namespace cocoa::wave
     std::unique_ptr<SnapshotWriter> snapshots;
     CsvWriter                       energy_csv(energy_columns());
     if (out)
-      {
-        Timer t_rec;
-        receivers = std::make_unique<ReceiverSet>(s, *shape, mapping, dof_handler, constraints);
-        if (verbose)
-          std::cout << "wave: receivers located (" << t_rec.wall_time() << " s)" << std::endl;
-        if (s.output.snapshot_interval > 0)
-          snapshots = std::make_unique<SnapshotWriter>(
-            mapping, dof_handler, constraints, out->path("snapshots"),
-            s.output.snapshot_subdivisions ? s.output.snapshot_subdivisions : s.degree);
-        if (verbose)
-          std::cout << "wave: " << receivers->n_receivers() << " receivers" << std::endl;
-      }
+      open_outputs(*out, receivers, snapshots);
     summary           = RunSummary();
     summary.time_step = dt;
     reference_energy = body_work = 0;

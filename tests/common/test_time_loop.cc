@@ -173,3 +173,100 @@ TEST(TimeLoop, AStopHandlerThatReturnsIsAnError)
   loop.interrupt([] { return 2; }, [](int, const LoopClock &) {});
   EXPECT_THROW(loop.run(s), std::logic_error);
 }
+
+namespace
+{
+  /// The same oscillator, many steps per call (as the DEM's parallel region
+  /// does), ending itself once x first falls below @p end_below.
+  class BatchOscillator : public cocoa::BatchStepper<Oscillator>
+  {
+  public:
+    Oscillator    s;
+    double        end_below   = -2; // never
+    unsigned long calls       = 0;
+    unsigned long checkpoints = 0;
+    void
+    advance_steps(const LoopClock &now, unsigned long n, double dt,
+                  const std::function<bool(const LoopClock &)> &step_done) override
+    {
+      ++calls;
+      for (unsigned long k = 0; k < n; ++k)
+        {
+          s.v -= 0.5 * dt * s.x;
+          s.x += dt * s.v;
+          s.v -= 0.5 * dt * s.x;
+          if (!step_done({now.step + k + 1, (now.step + k + 1) * dt}))
+            return;
+        }
+    }
+    const Oscillator &
+    state() const override
+    {
+      return s;
+    }
+    bool
+    finished() const override
+    {
+      return s.x < end_below;
+    }
+    void
+    checkpointed() override
+    {
+      ++checkpoints;
+    }
+  };
+} // namespace
+
+TEST(TimeLoop, ABatchStepperEqualsTheStepByStepOne)
+{
+  std::vector<double>  one, batch;
+  OscillatorStepper    a;
+  TimeLoop<Oscillator> la(50, 0.1);
+  la.after_step(Schedule::every(5),
+                [&](const LoopClock &, const Oscillator &s) { one.push_back(s.x); });
+  la.run(a);
+  BatchOscillator      b;
+  TimeLoop<Oscillator> lb(50, 0.1);
+  lb.after_step(Schedule::every(5),
+                [&](const LoopClock &, const Oscillator &s) { batch.push_back(s.x); });
+  unsigned long written = 0;
+  lb.checkpoint(Schedule::every(20), false,
+                [&](const LoopClock &, const Oscillator &) { ++written; });
+  EXPECT_EQ(lb.run(b), 50u);
+  EXPECT_EQ(b.calls, 1u); // one call for all steps
+  EXPECT_EQ(batch, one);  // bit for bit
+  EXPECT_EQ(written, 2u); // steps 20 and 40
+  EXPECT_EQ(b.checkpoints, 2u);
+  // Before-step observers need a step-by-step stepper.
+  lb.before_step(Schedule::every(1), [](const LoopClock &, const Oscillator &) {});
+  EXPECT_THROW(lb.run(b), std::logic_error);
+}
+
+TEST(TimeLoop, AFinishedStepperEndsTheRunWithoutACheckpointAfterIt)
+{
+  // x = cos(n theta) first falls below 0 at step 16 for dt = 0.1.
+  BatchOscillator b;
+  b.end_below = 0;
+  TimeLoop<Oscillator>       loop(100, 0.1);
+  std::vector<unsigned long> seen, written;
+  unsigned long              progress_steps = 0;
+  loop.after_step(Schedule::every(1),
+                  [&](const LoopClock &c, const Oscillator &) { seen.push_back(c.step); });
+  loop.checkpoint(Schedule::every(16), true,
+                  [&](const LoopClock &c, const Oscillator &) { written.push_back(c.step); });
+  loop.interrupt([] { return 0; }, [](int, const LoopClock &) {});
+  cocoa::Progress progress("test", 100, false);
+  loop.progress(
+    progress,
+    [&](const Oscillator &) {
+      ++progress_steps;
+      return std::string();
+    },
+    Schedule::every(4));
+  const unsigned long done = loop.run(b);
+  EXPECT_EQ(done, 16u);
+  EXPECT_EQ(seen.size(), 16u);
+  EXPECT_LT(b.s.x, 0);
+  EXPECT_TRUE(written.empty());  // due at 16, but the run ended there
+  EXPECT_EQ(progress_steps, 4u); // steps 4, 8, 12, 16
+}

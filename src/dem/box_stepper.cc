@@ -1,0 +1,46 @@
+#include "dem/box_stepper.h"
+
+#include <algorithm>
+
+namespace cocoa::dem
+{
+  BoxStepper::BoxStepper(Simulation &sim, LaunchRecorder &launches, LaunchRemoval &removal,
+                         const FloorMotion &floor, unsigned long check_every)
+    : sim(sim)
+    , launches(launches)
+    , removal(removal)
+    , floor(floor)
+    , check_every(check_every)
+  {}
+
+  void
+  BoxStepper::advance_steps(const LoopClock &, unsigned long n, double,
+                            const std::function<bool(const LoopClock &)> &step_done)
+  {
+    // With launch removal, in runs of steps up to the next check, so that
+    // the run can end there. The clock is the simulation's.
+    const unsigned long last = sim.step() + n;
+    while (last > sim.step() && !ended)
+      {
+        const unsigned long k = sim.step();
+        const unsigned long m =
+          check_every ? std::min(last - k, check_every - k % check_every) : last - k;
+        sim.advance(m, [&](Simulation &s) {
+          launches.update(s);
+          const unsigned long step = s.step();
+          if (check_every && step % check_every == 0)
+            {
+              removal.apply(s, launches, floor);
+              ended = removal.finished(s, floor);
+            }
+          step_done({step, s.time()});
+        });
+      }
+  }
+
+  void
+  BoxStepper::checkpointed()
+  {
+    sim.request_rebuild();
+  }
+} // namespace cocoa::dem

@@ -243,29 +243,47 @@ namespace cocoa
     return prm.get_bool(sections, name);
   }
 
+  std::vector<std::string>
+  Parameters::get_list(const std::string &path) const
+  {
+    std::vector<std::string> out;
+    std::string              item;
+    std::istringstream       in(get(path));
+    while (std::getline(in, item, ','))
+      {
+        item = trim(item);
+        if (!item.empty())
+          out.push_back(item);
+      }
+    return out;
+  }
+
   std::vector<double>
   Parameters::get_doubles(const std::string &path) const
   {
     std::vector<double> out;
-    std::string         item;
-    std::istringstream  in(get(path));
-    while (std::getline(in, item, ','))
-      {
-        item = trim(item);
-        if (item.empty())
-          continue;
-        try
-          {
-            std::size_t used = 0;
-            out.push_back(std::stod(item, &used));
-            if (used != item.size())
-              throw std::invalid_argument(item);
-          }
-        catch (const std::exception &)
-          {
-            throw error(path, "'" + item + "' is not a number.");
-          }
-      }
+    for (const std::string &item : get_list(path))
+      try
+        {
+          std::size_t used = 0;
+          out.push_back(std::stod(item, &used));
+          if (used != item.size())
+            throw std::invalid_argument(item);
+        }
+      catch (const std::exception &)
+        {
+          throw error(path, "'" + item + "' is not a number.");
+        }
+    return out;
+  }
+
+  std::vector<double>
+  Parameters::non_negative_doubles(const std::string &path) const
+  {
+    const std::vector<double> out = get_doubles(path);
+    for (double x : out)
+      if (!(x >= 0))
+        throw error(path, "the values must not be negative (nor NaN).");
     return out;
   }
 

@@ -87,9 +87,16 @@ namespace cocoa
     get_integer(const std::string &path) const;
     bool
     get_bool(const std::string &path) const;
+    /// The items of a comma-separated list, trimmed; empty items skipped.
+    /// The one list parser: the numeric lists below are built on it.
+    std::vector<std::string>
+    get_list(const std::string &path) const;
     /// A comma-separated list of numbers.
     std::vector<double>
     get_doubles(const std::string &path) const;
+    /// A comma-separated list of numbers, none negative (nor NaN).
+    std::vector<double>
+    non_negative_doubles(const std::string &path) const;
 
     /// Value > 0, else InputError saying why ("a mass must be positive").
     double

@@ -232,29 +232,7 @@ namespace cocoa::dem
     if (c.rise_high <= c.rise_low)
       throw p.error(A + "Receivers/Rise high", "must exceed Rise low.");
     c.arrival_fraction = p.get_double(A + "Receivers/Arrival fraction");
-    c.section_times.clear();
-    {
-      std::istringstream in(p.get(A + "Receivers/Cross-section times"));
-      std::string        item;
-      while (std::getline(in, item, ','))
-        {
-          if (item.find_first_not_of(" \t") == std::string::npos)
-            continue;
-          try
-            {
-              std::size_t used = 0;
-              const double t   = std::stod(item, &used);
-              if (item.find_first_not_of(" \t", used) != std::string::npos || !(t >= 0))
-                throw std::invalid_argument(item);
-              c.section_times.push_back(t);
-            }
-          catch (const std::exception &)
-            {
-              throw p.error(A + "Receivers/Cross-section times",
-                            "expected comma-separated non-negative times in s.");
-            }
-        }
-    }
+    c.section_times = p.non_negative_doubles(A + "Receivers/Cross-section times");
     c.section_points = static_cast<unsigned int>(p.get_integer(A + "Receivers/Cross-section points"));
     c.section_half_width = p.non_negative(A + "Receivers/Cross-section half width");
     c.snapshot_interval  = p.non_negative(D + "Output/Snapshot interval");

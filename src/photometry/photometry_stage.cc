@@ -109,24 +109,15 @@ namespace cocoa::photometry
       s.msun_H   = p.get_double(P + "Earth/Solar magnitude in the band of H");
       s.msun_out = p.get_double(P + "Earth/Solar magnitude in the output band");
       s.band     = p.get(P + "Earth/Output band");
-      {
-        std::istringstream in(p.get(P + "Earth/Geometry epochs"));
-        std::string        item;
-        while (std::getline(in, item, ','))
+      for (const std::string &item : p.get_list(P + "Earth/Geometry epochs"))
+        try
           {
-            const auto b = item.find_first_not_of(" \t"), e = item.find_last_not_of(" \t");
-            if (b == std::string::npos)
-              continue;
-            try
-              {
-                s.geometry_epochs.push_back(Epoch::parse(item.substr(b, e - b + 1)));
-              }
-            catch (const InputError &x)
-              {
-                throw p.error(P + "Earth/Geometry epochs", x.what());
-              }
+            s.geometry_epochs.push_back(Epoch::parse(item));
           }
-      }
+        catch (const InputError &x)
+          {
+            throw p.error(P + "Earth/Geometry epochs", x.what());
+          }
       s.sky_times         = p.get_doubles(P + "Sky image/Times");
       s.sky.pixels        = p.get_integer(P + "Sky image/Pixels");
       s.sky.pixel_scale   = p.positive(P + "Sky image/Pixel scale");

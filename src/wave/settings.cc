@@ -473,6 +473,7 @@ namespace cocoa::wave
         const Vec3 v = parse_vector(p, "Wave/Source/Direction");
         if (std::hypot(v[0], v[1], v[2]) == 0)
           throw p.error("Wave/Source/Direction", "a direction cannot be zero.");
+        src.direction_vector = v;
       }
     src.point             = parse_vector(p, "Wave/Source/Point");
     src.projectile_mass   = system.projectile.mass;
@@ -501,11 +502,7 @@ namespace cocoa::wave
     if (r.rise_high <= r.rise_low)
       throw p.error("Wave/Receivers/Rise high", "must exceed Rise low.");
     r.arrival_fraction = p.get_double("Wave/Receivers/Arrival fraction");
-    r.section_times    = p.get_doubles("Wave/Receivers/Cross-section times");
-    for (double t : r.section_times)
-      if (t < 0)
-        throw p.error("Wave/Receivers/Cross-section times",
-                      "times must not be negative.");
+    r.section_times    = p.non_negative_doubles("Wave/Receivers/Cross-section times");
     r.section_points    = p.get_integer("Wave/Receivers/Cross-section points");
     r.shaking_threshold = p.get_double("Wave/Receivers/Shaking threshold");
     if (r.shaking_threshold == 0)

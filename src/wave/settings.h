@@ -87,6 +87,7 @@ namespace cocoa::wave
     double      patch_radius = 0; ///< [m]; 0 = the projectile radius
     /// "radially inward" or a direction vector "x, y, z".
     std::string direction = "radially inward";
+    Vec3        direction_vector = {{0, 0, 0}}; ///< that vector, unless radially inward
     Vec3        point = {{0, 0, 0}}; ///< [m] point-force location
     /// Projectile for the Hertz pulse (taken from the System).
     double projectile_mass = 0, projectile_speed = 0, projectile_radius = 0;

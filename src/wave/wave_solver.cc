@@ -375,11 +375,7 @@ namespace cocoa::wave
           for (unsigned k = 0; k < 3; ++k)
             d[k] = shape->centre()[k] - impact_point[k];
         else
-          {
-            std::istringstream in(s.source.direction);
-            char               comma;
-            in >> d[0] >> comma >> d[1] >> comma >> d[2];
-          }
+          d = s.source.direction_vector;
         const double nd = std::hypot(d[0], d[1], d[2]);
         for (auto &x : d)
           x /= nd;

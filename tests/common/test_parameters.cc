@@ -134,3 +134,33 @@ TEST(Epoch, ParseAndArithmetic)
   EXPECT_THROW(Epoch::parse("2022-02-30 00:00"), InputError);
   EXPECT_THROW(Epoch::parse("yesterday"), InputError);
 }
+
+TEST(Parameters, OneListParserForEveryList)
+{
+  ParameterHandler prm;
+  prm.declare_entry("List", "", Patterns::Anything(), "a list");
+  ParameterSource src;
+  const auto file = write_prm("p_list.prm", "set List = 1, 2.5 ,, 3e-1 \n");
+  src.read(prm, file, {});
+  const Parameters p(prm, src);
+  EXPECT_EQ(p.get_list("List"), (std::vector<std::string>{"1", "2.5", "3e-1"}));
+  EXPECT_EQ(p.get_doubles("List"), (std::vector<double>{1, 2.5, 0.3}));
+  EXPECT_EQ(p.non_negative_doubles("List"), (std::vector<double>{1, 2.5, 0.3}));
+
+  ParameterSource bad;
+  bad.read(prm, file, {"List=1, -2"});
+  const Parameters q(prm, bad);
+  EXPECT_NE(message_of([&] { q.non_negative_doubles("List"); }).find("must not be negative"),
+            std::string::npos);
+  EXPECT_EQ(q.get_doubles("List"), (std::vector<double>{1, -2}));
+  ParameterSource word;
+  word.read(prm, file, {"List=1, two"});
+  const Parameters r(prm, word);
+  EXPECT_NE(message_of([&] { r.get_doubles("List"); }).find("'two' is not a number"),
+            std::string::npos);
+  ParameterSource nan;
+  nan.read(prm, file, {"List=nan"});
+  EXPECT_NE(message_of([&] { Parameters(prm, nan).non_negative_doubles("List"); })
+              .find("must not be negative"),
+            std::string::npos);
+}

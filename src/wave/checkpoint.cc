@@ -4,7 +4,12 @@
 #include "common/file_integrity.h"
 #include "common/hdf5_file.h"
 #include "common/output_directory.h"
+#include "wave/receiver_set.h"
 
+#include <deal.II/base/mpi.h>
+#include <deal.II/grid/cell_id.h>
+
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -62,9 +67,114 @@ namespace cocoa::wave
 
     using Checksum = std::array<char, 80>;
 
-    /// 2: cells keyed by cell id, receivers by id (any rank count reads
-    /// it); 1 (no attribute): rank-ordered arrays of the same partition.
-    constexpr int checkpoint_format = 2;
+    /// 3: 2, and the index records what each rank file holds (its cell
+    /// range, its points, its energy sums), so that a run on another number
+    /// of ranks reads only the files it needs; 2: cells keyed by cell id,
+    /// receivers by id (another rank count reads every file); 1 (no
+    /// attribute): rank-ordered arrays of the same partition.
+    constexpr int checkpoint_format = 3, oldest_format = 2;
+
+    bool
+    before(const CellKey &a, const CellKey &b)
+    {
+      return dealii::CellId(a) < dealii::CellId(b);
+    }
+
+    /// What the index records of one rank file, packed as doubles (every id
+    /// is exact below 2^32): has cells, first key (4), last key (4), then
+    /// the counted lists of energy sums, receiver ids and section ids.
+    struct FileContents
+    {
+      bool                has_cells = false;
+      CellKey             first{}, last{};
+      std::vector<double> sums, receiver_ids, section_ids;
+
+      std::vector<double>
+      pack() const
+      {
+        std::vector<double> v{double(has_cells)};
+        v.insert(v.end(), first.begin(), first.end());
+        v.insert(v.end(), last.begin(), last.end());
+        for (const auto *list : {&sums, &receiver_ids, &section_ids})
+          {
+            v.push_back(double(list->size()));
+            v.insert(v.end(), list->begin(), list->end());
+          }
+        return v;
+      }
+
+      /// Unpack one record from @p v at @p at (advanced past it).
+      static FileContents
+      unpack(const std::vector<double> &v, std::size_t &at)
+      {
+        FileContents c;
+        auto         next = [&]() {
+          if (at >= v.size())
+            throw InputError("its record of the rank files is truncated");
+          return v[at++];
+        };
+        c.has_cells = next() != 0;
+        for (auto &k : c.first)
+          k = static_cast<unsigned int>(next());
+        for (auto &k : c.last)
+          k = static_cast<unsigned int>(next());
+        for (auto *list : {&c.sums, &c.receiver_ids, &c.section_ids})
+          {
+            const std::size_t n = std::size_t(next());
+            if (n > v.size() - at)
+              throw InputError("its record of the rank files is truncated");
+            list->assign(v.begin() + at, v.begin() + at + n);
+            at += n;
+          }
+        return c;
+      }
+    };
+
+    FileContents
+    contents_of(const CheckpointState &s)
+    {
+      FileContents c;
+      for (const auto &k : s.dofs.keys)
+        if (!c.has_cells)
+          c.has_cells = true, c.first = k, c.last = k;
+        else
+          {
+            if (before(k, c.first))
+              c.first = k;
+            if (before(c.last, k))
+              c.last = k;
+          }
+      c.sums         = s.inelastic_sums;
+      c.receiver_ids = s.receiver_ids;
+      c.section_ids  = s.section_ids;
+      return c;
+    }
+
+    bool
+    shares_an_id(const std::vector<double> &a, const std::vector<double> &b)
+    {
+      std::vector<double> x(a), y(b);
+      std::sort(x.begin(), x.end());
+      std::sort(y.begin(), y.end());
+      for (std::size_t i = 0, j = 0; i < x.size() && j < y.size();)
+        if (x[i] == y[j])
+          return true;
+        else if (x[i] < y[j])
+          ++i;
+        else
+          ++j;
+      return false;
+    }
+
+    /// Whether a rank with @p needs must read the file holding @p c.
+    bool
+    needed(const CheckpointNeeds &needs, const FileContents &c)
+    {
+      const bool cells = needs.has_cells && c.has_cells && !before(needs.last, c.first) &&
+                         !before(c.last, needs.first);
+      return cells || shares_an_id(needs.receiver_ids, c.receiver_ids) ||
+             shares_an_id(needs.section_ids, c.section_ids);
+    }
 
     /// One rank file of step @p step, checked against its recorded checksum.
     CheckpointState
@@ -162,6 +272,7 @@ namespace cocoa::wave
     std::vector<Checksum> sums(rank == 0 ? size : 0);
     MPI_Gather(sum.data(), int(sum.size()), MPI_CHAR, rank == 0 ? sums.data() : nullptr,
                int(sum.size()), MPI_CHAR, 0, comm);
+    const auto contents = dealii::Utilities::MPI::gather(comm, contents_of(s).pack(), 0);
     if (rank == 0)
       try
         {
@@ -175,6 +286,10 @@ namespace cocoa::wave
             h5.attribute("format", double(checkpoint_format));
             for (int r = 0; r < size; ++r)
               h5.attribute("sha256_rank" + std::to_string(r), std::string(sums[r].data()));
+            std::vector<double> packed;
+            for (const auto &c : contents)
+              packed.insert(packed.end(), c.begin(), c.end());
+            h5.write("rank_files", packed, "-");
             h5.close();
           }
           index.commit();
@@ -196,33 +311,61 @@ namespace cocoa::wave
     throw_collective(error, comm);
   }
 
+  CheckpointNeeds
+  checkpoint_needs(const dealii::Triangulation<3> &tria, const ReceiverSet *receivers)
+  {
+    CheckpointNeeds needs;
+    for (const auto &cell : tria.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          const CellKey k = cell->id().to_binary<3>();
+          if (!needs.has_cells)
+            needs.has_cells = true, needs.first = k, needs.last = k;
+          else
+            {
+              if (before(k, needs.first))
+                needs.first = k;
+              if (before(needs.last, k))
+                needs.last = k;
+            }
+        }
+    if (receivers)
+      receivers->local_ids(needs.receiver_ids, needs.section_ids);
+    return needs;
+  }
+
   bool
   read_checkpoint(const std::string &dir, const std::string &run_hash,
-                  std::vector<CheckpointState> &parts, bool &same_partition, std::string &why,
-                  MPI_Comm comm)
+                  const CheckpointNeeds &needs, std::vector<CheckpointState> &parts,
+                  bool &same_partition, std::string &why, MPI_Comm comm)
   {
     const int rank = rank_of(comm), size = size_of(comm);
     // Rank 0 reads the index: status 0 none, 1 this run's.
-    double      head[4] = {0, 0, 0, 0}; // status, step, n_ranks, n_dofs
+    double      head[5] = {0, 0, 0, 0, 0}; // status, step, n_ranks, n_dofs, format
     std::string error;
     std::vector<Checksum> sums;
+    std::vector<double>   packed; // the index's rank_files (format 3)
     if (rank == 0 && fs::exists(checkpoint_index(dir)))
       try
         {
           const H5Reader h5(checkpoint_index(dir));
           if (h5.has_attribute("run_hash") && h5.string_attribute("run_hash") == run_hash)
             {
-              if (!h5.has_attribute("format") ||
-                  int(h5.number_attribute("format")) != checkpoint_format)
+              const int format =
+                h5.has_attribute("format") ? int(h5.number_attribute("format")) : 1;
+              if (format < oldest_format || format > checkpoint_format)
                 throw InputError("it was written by another version of cocoa (checkpoint "
                                  "format " +
-                                 std::string(h5.has_attribute("format") ? "other" : "1") +
-                                 ", this one reads " + std::to_string(checkpoint_format) +
-                                 ").");
+                                 std::to_string(format) + ", this one reads " +
+                                 std::to_string(oldest_format) + " to " +
+                                 std::to_string(checkpoint_format) + ").");
               head[0] = 1;
               head[1] = h5.number_attribute("step");
               head[2] = h5.number_attribute("n_ranks");
               head[3] = h5.number_attribute("n_dofs");
+              head[4] = format;
+              if (format >= 3)
+                packed = h5.read("rank_files", 1).data;
               sums.resize(std::size_t(head[2]));
               for (std::size_t r = 0; r < sums.size(); ++r)
                 std::snprintf(sums[r].data(), sums[r].size(), "%s",
@@ -237,7 +380,7 @@ namespace cocoa::wave
                   "the wave stage from the beginning.";
         }
     throw_collective(error, comm);
-    MPI_Bcast(head, 4, MPI_DOUBLE, 0, comm);
+    MPI_Bcast(head, 5, MPI_DOUBLE, 0, comm);
     if (head[0] == 0)
       {
         why = "no checkpoint of this run in " + dir;
@@ -248,12 +391,42 @@ namespace cocoa::wave
     MPI_Bcast(sums.data(), int(sums.size() * sizeof(Checksum)), MPI_CHAR, 0, comm);
     const unsigned long step = (unsigned long)head[1];
     same_partition           = n_old == size;
+    // What each rank file holds (format 3): a run on another rank count
+    // reads only the files it needs; format 2 records nothing, every file.
+    std::vector<FileContents> contents;
+    if (!same_partition && head[4] >= 3)
+      {
+        unsigned long n = packed.size();
+        MPI_Bcast(&n, 1, MPI_UNSIGNED_LONG, 0, comm);
+        packed.resize(n);
+        MPI_Bcast(packed.data(), int(n), MPI_DOUBLE, 0, comm);
+        try
+          {
+            std::size_t at = 0;
+            for (int r = 0; r < n_old; ++r)
+              contents.push_back(FileContents::unpack(packed, at));
+            if (at != packed.size())
+              throw InputError("its record of the rank files has " +
+                               std::to_string(packed.size() - at) + " values too many");
+          }
+        catch (const std::exception &e)
+          {
+            error = "The wave checkpoint's index '" + checkpoint_index(dir) +
+                    "' cannot be read: " + e.what() +
+                    ". Remove it (and the wave_checkpoint.step*.h5 files next to it) to start "
+                    "the wave stage from the beginning.";
+          }
+        throw_collective(error, comm);
+      }
     std::vector<int> wanted;
     if (same_partition)
       wanted = {rank};
     else
       for (int r = 0; r < n_old; ++r)
-        wanted.push_back(r);
+        if (contents.empty() || needed(needs, contents[r]))
+          wanted.push_back(r);
+    if (wanted.empty())
+      wanted = {0}; // no cell and no point here: the sums and scalars of one file
     parts.clear();
     for (const int r : wanted)
       {
@@ -273,9 +446,39 @@ namespace cocoa::wave
           }
       }
     throw_collective(error, comm);
-    why = same_partition ? "" :
-                           "the checkpoint was written on " + std::to_string(n_old) +
-                             " ranks and this run has " + std::to_string(size);
+    why = "";
+    if (same_partition)
+      return true;
+    if (!contents.empty())
+      {
+        // The old ranks' energy sums from the index, added up in rank order
+        // on rank 0 only: the caller adds up its parts' sums on rank 0.
+        std::vector<double> total(parts.front().inelastic_sums.size(), 0.0);
+        for (int r = 0; r < n_old; ++r)
+          if (contents[r].sums.size() != total.size())
+            error = "The wave checkpoint's index '" + checkpoint_index(dir) + "' records " +
+                    std::to_string(contents[r].sums.size()) + " energy sums of rank " +
+                    std::to_string(r) + " where its rank files hold " +
+                    std::to_string(total.size()) +
+                    ": it does not fit them. Remove it and the wave_checkpoint.step*.h5 "
+                    "files to start the wave stage from the beginning.";
+          else
+            for (std::size_t k = 0; k < total.size(); ++k)
+              total[k] += contents[r].sums[k];
+        throw_collective(error, comm);
+        for (auto &p : parts)
+          std::fill(p.inelastic_sums.begin(), p.inelastic_sums.end(), 0.0);
+        if (rank == 0)
+          parts.front().inelastic_sums = total;
+      }
+    const int mine = int(parts.size());
+    std::vector<int> counts(rank == 0 ? size : 0);
+    MPI_Gather(&mine, 1, MPI_INT, rank == 0 ? counts.data() : nullptr, 1, MPI_INT, 0, comm);
+    why = "the checkpoint was written on " + std::to_string(n_old) + " ranks and this run has " +
+          std::to_string(size);
+    for (int r = 0; r < int(counts.size()); ++r)
+      why += std::string(r ? ", " : "; ") + "rank " + std::to_string(r) + " reads " +
+             std::to_string(counts[r]) + " of " + std::to_string(n_old) + " files";
     return true;
   }
 

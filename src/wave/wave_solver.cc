@@ -1209,11 +1209,12 @@ namespace cocoa::wave
     std::vector<CheckpointState> parts;
     bool                         same = false;
     std::string                  why;
-    if (!read_checkpoint(out.directory(), out.parameter_hash(), parts, same, why, comm))
+    if (!read_checkpoint(out.directory(), out.parameter_hash(), checkpoint_needs(tria, receivers),
+                         parts, same, why, comm))
       return 0;
     if (verbose && !same)
-      std::cout << "wave: " << why << ": each rank takes its cells and receivers from every "
-                << "rank's file (the results equal an uninterrupted run's to round-off, not "
+      std::cout << "wave: " << why << ": each rank takes its cells and receivers from the "
+                << "files that hold them (the results equal an uninterrupted run's to round-off, not "
                 << "bit for bit)" << std::endl;
     const CheckpointState &st = parts.front();
     // Every rank checks its part before any takes it.

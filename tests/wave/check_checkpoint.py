@@ -20,11 +20,15 @@ cross-section histories, the energy tally and the snapshots), on 2 ranks:
 - kill -9 of both ranks after a periodic checkpoint: the rerun resumes from
   it and equals the reference bit for bit;
 - a damaged rank file stops the rerun with exit code 2 naming it;
-- the checkpoint of 2 ranks resumed on 1 rank, and of 1 rank on 2: the
-  run says so, resumes, and its results equal an uninterrupted run's on
-  the new rank count to 1e-12 of each field's largest value (round-off: the
-  sums run in another order); the 1- and 2-rank references' own difference
-  is printed beside it;
+- the checkpoint of 2 ranks resumed on 1 rank, of 1 rank on 2, of 2 on 3
+  and of 3 on 2: the run says so, resumes, and its results equal an
+  uninterrupted run's on the new rank count to 1e-12 of each field's
+  largest value (round-off: the sums run in another order); the 1-, 2- and
+  3-rank references' own differences are printed beside it; each rank
+  reads only the rank files whose cells (a range along p4est's
+  space-filling curve) or points it needs, as it says ("rank r reads k of
+  N files"): on 2 -> 3 the first and the last rank read 1 of the 2 files,
+  on 3 -> 2 each rank 2 of the 3;
 - the checkpoint files are gone once a run completes;
 - the comparison itself sees a change of one value by one ulp in
   cross_section.h5 and of one byte in a snapshot (so that it can fail).
@@ -334,18 +338,26 @@ expect("a damaged checkpoint: exit code 2", rc == 2, log)
 expect("a damaged checkpoint: the message names the file",
        bool(files) and os.path.basename(files[-1]) in log and "cannot be used" in log, log)
 
-# Another rank count: every rank takes its cells and receivers from every
-# rank's file; the results equal an uninterrupted run on the new rank count
-# to round-off (TOLERANCE relative to each field's largest value), not bit
-# for bit: the sums run in another order. The difference between the
-# uninterrupted 1- and 2-rank runs is printed beside it, as the scale of
-# that round-off.
+# Another rank count: each rank takes its cells and receivers from the
+# rank files that hold them; the results equal an uninterrupted run on the
+# new rank count to round-off (TOLERANCE relative to each field's largest
+# value), not bit for bit: the sums run in another order. The difference
+# between the uninterrupted 1-, 2- and 3-rank runs is printed beside it, as
+# the scale of that round-off. (3 ranks on 2 cores: oversubscribed, as the
+# tests' environment allows.)
 TOLERANCE = 1e-11 if IMPLICIT else 1e-12
 ref1 = fresh("reference_1rank")
 rc, log = run(ref1, 1)
 expect("the 1-rank reference completes", rc == 0, log)
+ref3 = fresh("reference_3ranks")
+rc, log = run(ref3, 3)
+expect("the 3-rank reference completes", rc == 0, log)
 print(f"     1 vs 2 ranks, uninterrupted: largest relative difference {deviation(ref1, ref):.2e}")
-for old_n, new_n, reference in [(2, 1, ref1), (1, 2, ref)]:
+print(f"     3 vs 2 ranks, uninterrupted: largest relative difference {deviation(ref3, ref):.2e}")
+# The files each rank reads, as it says: [(rank, k of the old files)].
+READS = {(2, 1): [(0, 2)], (1, 2): [(0, 1), (1, 1)], (2, 3): [(0, 1), (1, 2), (2, 1)],
+         (3, 2): [(0, 2), (1, 2)]}
+for old_n, new_n, reference in [(2, 1, ref1), (1, 2, ref), (2, 3, ref3), (3, 2, ref)]:
     what = f"{new_n} rank{'s' if new_n > 1 else ''} after a {old_n}-rank checkpoint"
     out = fresh(f"ranks{old_n}to{new_n}")
     rc, log, seen = interrupt(out, signal.SIGTERM, old_n)
@@ -356,6 +368,10 @@ for old_n, new_n, reference in [(2, 1, ref1), (1, 2, ref)]:
     expect(f"{what}: says so and resumes from step {at}",
            f"written on {old_n} ranks and this run has {new_n}" in log and
            f"resuming from" in log and f"at step {at} " in log, log)
+    reads = [(int(r), int(k)) for r, k, n in
+             re.findall(r"rank (\d+) reads (\d+) of (\d+) files", log) if int(n) == old_n]
+    expect(f"{what}: the ranks read {READS[(old_n, new_n)]} (rank, files of {old_n}): {reads}",
+           reads == READS[(old_n, new_n)], log)
     d = deviation(out, reference)
     expect(f"{what}: every result equals the uninterrupted {new_n}-rank run's to "
            f"{TOLERANCE:g} (largest relative difference {d:.2e})", d <= TOLERANCE)

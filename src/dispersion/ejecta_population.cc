@@ -2,6 +2,7 @@
 
 #include "common/error.h"
 #include "common/hdf5_file.h"
+#include "common/output_directory.h"
 
 #include <cmath>
 #include <numeric>
@@ -25,20 +26,26 @@ namespace cocoa::dispersion
           p[3 * i + k] = position[i][k];
           v[3 * i + k] = velocity[i][k];
         }
-    H5Writer h5(path);
-    h5.write("mass_kg", mass, "kg");
-    h5.write("radius_m", radius, "m");
-    h5.write("position_m", p, {n, 3}, "m");
-    h5.write("velocity_m_s", v, {n, 3}, "m/s");
-    h5.write("launch_time_s", launch_time, "s");
-    if (!population.empty())
-      h5.write("population", population, "-");
-    h5.attribute("grain_density_kg_m3", grain_density);
-    h5.attribute("source", source);
-    h5.attribute("frame", "Dimorphos body frame: origin at its centre, z along "
-                          "the spin axis (mutual-orbit pole), x along its "
-                          "orbital velocity at the impact; non-rotating");
-    h5.close();
+    // Under a temporary name until complete: a signal or a kill during the
+    // write leaves no file under the result's name.
+    AtomicFile file(path);
+    {
+      H5Writer h5(file.temp());
+      h5.write("mass_kg", mass, "kg");
+      h5.write("radius_m", radius, "m");
+      h5.write("position_m", p, {n, 3}, "m");
+      h5.write("velocity_m_s", v, {n, 3}, "m/s");
+      h5.write("launch_time_s", launch_time, "s");
+      if (!population.empty())
+        h5.write("population", population, "-");
+      h5.attribute("grain_density_kg_m3", grain_density);
+      h5.attribute("source", source);
+      h5.attribute("frame", "Dimorphos body frame: origin at its centre, z along "
+                            "the spin axis (mutual-orbit pole), x along its "
+                            "orbital velocity at the impact; non-rotating");
+      h5.close();
+    }
+    file.commit();
   }
 
   EjectaPopulation

@@ -9,13 +9,17 @@
 
 #include <nlohmann/json.hpp>
 
+#include <signal.h>
 #include <unistd.h>
+
+#include <cerrno>
 
 #include <chrono>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <regex>
 #include <sstream>
 
 namespace fs = std::filesystem;
@@ -44,6 +48,34 @@ namespace cocoa
       msg.resize(n);
       MPI_Bcast(msg.data(), n, MPI_CHAR, 0, comm);
       throw InputError(msg);
+    }
+
+    /// The temporaries NAME.tmp-PID (AtomicFile) under @p dir whose process
+    /// is gone: what a kill -9 or a node failure left (no handler ran).
+    /// Those of a live process on this host are kept.
+    void
+    remove_stale_temporaries(const std::string &dir)
+    {
+      static const std::regex temporary(".+\\.tmp-([0-9]+)");
+      std::error_code         ec;
+      std::vector<fs::path>   stale;
+      for (fs::recursive_directory_iterator it(
+             dir, fs::directory_options::skip_permission_denied, ec),
+           end;
+           !ec && it != end;
+           it.increment(ec))
+        {
+          std::smatch       m;
+          const std::string name = it->path().filename().string();
+          if (!std::regex_match(name, m, temporary) || !it->is_regular_file(ec))
+            continue;
+          const long pid = std::stol(m[1].str());
+          if (pid > 0 && pid != long(::getpid()) && ::kill(pid_t(pid), 0) == -1 &&
+              errno == ESRCH)
+            stale.push_back(it->path());
+        }
+      for (const auto &p : stale)
+        fs::remove(p, ec);
     }
   } // namespace
 
@@ -126,6 +158,7 @@ namespace cocoa
               throw InputError("Cannot create the output directory '" + dir +
                                "' (" + ec.message() +
                                "): set 'Output directory' to a writable path.");
+            remove_stale_temporaries(dir);
             const std::string manifest = path(stage + ".run.json");
             if (fs::exists(manifest))
               {

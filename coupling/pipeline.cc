@@ -476,7 +476,12 @@ namespace cocoa::coupling
                 continue;
               }
             if (root) // what a signal records (common/interrupt.h)
-              set_interrupt_record(interrupted, JsonObject().add("stage", step.name).add("folder", sdir));
+              set_interrupt_record(interrupted,
+                                   JsonObject().add("stage", step.name).add("folder", sdir),
+                                   "the stage " + step.name +
+                                     " ended at once, no checkpoint written (the same command "
+                                     "runs it again, from its last checkpoint if it has one), recorded in " +
+                                     interrupted);
             stop_if_interrupted(comm, "the pipeline, before the stage " + step.name);
             const Stage      stage = step.make();
             ParameterHandler sp;

@@ -23,10 +23,39 @@ namespace cocoa
     char                   record_path[max_path];
     char                   record_head[8192]; // the record's text before the signal's number
     char                   record_tail[8192]; // and after it
+    char                   message_tail[8192]; // the message at an immediate exit, after the number
     volatile sig_atomic_t  record_set = 0;
     volatile sig_atomic_t  received   = 0;
     std::atomic<int>       polling{0};
     bool                   installed = false;
+
+    /// The decimal digits of @p signal in @p digits; returns their count.
+    int
+    decimal(int signal, char *digits)
+    {
+      char number[16];
+      int  n = 0;
+      for (int s = signal; s > 0 || n == 0; s /= 10)
+        number[n++] = char('0' + s % 10);
+      for (int i = 0; i < n; ++i)
+        digits[i] = number[n - 1 - i];
+      return n;
+    }
+
+    /// The message of an immediate exit, to stderr.
+    void
+    write_message(int signal)
+    {
+      if (!record_set || message_tail[0] == 0)
+        return;
+      static const char head[] = "cocoa: interrupted by signal ";
+      char              digits[16];
+      const int         n       = decimal(signal, digits);
+      ssize_t           ignored = ::write(2, head, sizeof head - 1);
+      ignored                   = ::write(2, digits, n);
+      ignored                   = ::write(2, message_tail, std::strlen(message_tail));
+      (void)ignored;
+    }
 
     void
     write_record(int signal)
@@ -36,13 +65,8 @@ namespace cocoa
       const int fd = ::open(record_path, O_WRONLY | O_CREAT | O_TRUNC, 0644);
       if (fd < 0)
         return;
-      char number[16];
-      int  n = 0;
-      for (int s = signal; s > 0 || n == 0; s /= 10)
-        number[n++] = char('0' + s % 10);
-      char digits[16];
-      for (int i = 0; i < n; ++i)
-        digits[i] = number[n - 1 - i];
+      char      digits[16];
+      const int n       = decimal(signal, digits);
       ssize_t ignored = ::write(fd, record_head, std::strlen(record_head));
       ignored         = ::write(fd, digits, n);
       ignored         = ::write(fd, record_tail, std::strlen(record_tail));
@@ -60,6 +84,7 @@ namespace cocoa
         if (temporary_used[i])
           ::unlink(temporaries[i]);
       write_record(signal);
+      write_message(signal);
       ::_exit(128 + signal);
     }
   } // namespace
@@ -148,7 +173,8 @@ namespace cocoa
   }
 
   void
-  set_interrupt_record(const std::string &path, const JsonObject &record)
+  set_interrupt_record(const std::string &path, const JsonObject &record,
+                       const std::string &at_once)
   {
     record_set = 0;
     // A string no member holds marks where the number goes.
@@ -161,6 +187,10 @@ namespace cocoa
     if (path.empty() || path.size() >= max_path || head.size() >= sizeof record_head ||
         tail.size() >= sizeof record_tail)
       return;
+    const std::string message = at_once.empty() ? std::string() : ": " + at_once + "\n";
+    if (message.size() >= sizeof message_tail)
+      return;
+    std::memcpy(message_tail, message.c_str(), message.size() + 1);
     std::memcpy(record_path, path.c_str(), path.size() + 1);
     std::memcpy(record_head, head.c_str(), head.size() + 1);
     std::memcpy(record_tail, tail.c_str(), tail.size() + 1);

@@ -71,10 +71,13 @@ namespace cocoa
   /// checkpoint): @p path gets the JSON object @p record, its members, then
   /// "signal" (the signal's number), then its provenance (JsonObject::str(),
   /// rendered now: created_utc is the time of this call). The handler only
-  /// writes the prepared text around the number.
+  /// writes the prepared text around the number. When the signal ends the
+  /// process at once, it also writes to stderr "cocoa: interrupted by
+  /// signal N: " and @p at_once (if not empty) and a newline.
   class JsonObject; // common/json.h
   void
-  set_interrupt_record(const std::string &path, const JsonObject &record);
+  set_interrupt_record(const std::string &path, const JsonObject &record,
+                       const std::string &at_once = "");
 
   /// No record to write (a run that ended normally).
   void

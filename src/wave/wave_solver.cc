@@ -1214,8 +1214,8 @@ namespace cocoa::wave
       return 0;
     if (verbose && !same)
       std::cout << "wave: " << why << ": each rank takes its cells and receivers from the "
-                << "files that hold them (the results equal an uninterrupted run's to round-off, not "
-                << "bit for bit)" << std::endl;
+                << "files that hold them (the results equal an uninterrupted run's to "
+                << "round-off, not bit for bit)" << std::endl;
     const CheckpointState &st = parts.front();
     // Every rank checks its part before any takes it.
     std::string       problem;

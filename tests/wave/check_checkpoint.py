@@ -20,8 +20,8 @@ cross-section histories, the energy tally and the snapshots), on 2 ranks:
 - kill -9 of both ranks after a periodic checkpoint: the rerun resumes from
   it and equals the reference bit for bit;
 - a damaged rank file stops the rerun with exit code 2 naming it;
-- the checkpoint of 2 ranks resumed on 1 rank, of 1 rank on 2, of 2 on 3
-  and of 3 on 2: the run says so, resumes, and its results equal an
+- the checkpoint of 2 ranks resumed on 1 rank, of 1 rank on 2, and (the
+  explicit scheme) of 2 on 3 and of 3 on 2: the run says so, resumes, and its results equal an
   uninterrupted run's on the new rank count to 1e-12 of each field's
   largest value (round-off: the sums run in another order); the 1-, 2- and
   3-rank references' own differences are printed beside it; each rank
@@ -344,20 +344,25 @@ expect("a damaged checkpoint: the message names the file",
 # value), not bit for bit: the sums run in another order. The difference
 # between the uninterrupted 1-, 2- and 3-rank runs is printed beside it, as
 # the scale of that round-off. (3 ranks on 2 cores: oversubscribed, as the
-# tests' environment allows.)
+# tests' environment allows. The 3-rank cases run for the explicit scheme
+# only: which files a rank reads does not depend on the scheme, and the
+# implicit scheme's 3 oversubscribed ranks took 40 s more.)
 TOLERANCE = 1e-11 if IMPLICIT else 1e-12
 ref1 = fresh("reference_1rank")
 rc, log = run(ref1, 1)
 expect("the 1-rank reference completes", rc == 0, log)
-ref3 = fresh("reference_3ranks")
-rc, log = run(ref3, 3)
-expect("the 3-rank reference completes", rc == 0, log)
 print(f"     1 vs 2 ranks, uninterrupted: largest relative difference {deviation(ref1, ref):.2e}")
-print(f"     3 vs 2 ranks, uninterrupted: largest relative difference {deviation(ref3, ref):.2e}")
+cases = [(2, 1, ref1), (1, 2, ref)]
+if not IMPLICIT:
+    ref3 = fresh("reference_3ranks")
+    rc, log = run(ref3, 3)
+    expect("the 3-rank reference completes", rc == 0, log)
+    print(f"     3 vs 2 ranks, uninterrupted: largest relative difference {deviation(ref3, ref):.2e}")
+    cases += [(2, 3, ref3), (3, 2, ref)]
 # The files each rank reads, as it says: [(rank, k of the old files)].
 READS = {(2, 1): [(0, 2)], (1, 2): [(0, 1), (1, 1)], (2, 3): [(0, 1), (1, 2), (2, 1)],
          (3, 2): [(0, 2), (1, 2)]}
-for old_n, new_n, reference in [(2, 1, ref1), (1, 2, ref), (2, 3, ref3), (3, 2, ref)]:
+for old_n, new_n, reference in cases:
     what = f"{new_n} rank{'s' if new_n > 1 else ''} after a {old_n}-rank checkpoint"
     out = fresh(f"ranks{old_n}to{new_n}")
     rc, log, seen = interrupt(out, signal.SIGTERM, old_n)

@@ -127,6 +127,10 @@ if "wave" in PARTS:
         time.sleep(at)
         os.killpg(p.pid, signal.SIGKILL)
         p.wait()
+        # Where the kill came: a kill after the stage completed (under load
+        # the run's length varies) leaves a complete manifest, and --only
+        # wave then runs it again from the start.
+        done = h.status(os.path.join(out, "wave", "wave.run.json")) == "complete"
         rc, log = run(out, *WAVE)
         resumed = re.search(r"resuming from \S+ at step (\d+)", log)
         bad = [] if rc == 0 else ["(the rerun failed)"]
@@ -136,7 +140,9 @@ if "wave" in PARTS:
             bad += [n for n in ["energy.csv", "surface_summary.csv", "theta_bins.csv"]
                     if not h.same_text(os.path.join(out, "wave", n),
                                        os.path.join(wave_ref, "wave", n))]
-        how = f"resumed at step {resumed.group(1)}" if resumed else "started again (no checkpoint yet)"
+        how = (f"resumed at step {resumed.group(1)}" if resumed else
+               "after the stage had completed, run again" if done else
+               "started again (no checkpoint yet)")
         expect(f"wave seed {seed}: kill -9 at {at:.1f} s, {how}: equal to the uninterrupted wave",
                not bad, ", ".join(bad) + "\n" + log)
 

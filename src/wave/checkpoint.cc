@@ -80,6 +80,18 @@ namespace cocoa::wave
       return dealii::CellId(a) < dealii::CellId(b);
     }
 
+    /// Widen the range [@p first, @p last] (@p has: not empty) to @p k.
+    void
+    widen(bool &has, CellKey &first, CellKey &last, const CellKey &k)
+    {
+      if (!has)
+        has = true, first = k, last = k;
+      else if (before(k, first))
+        first = k;
+      else if (before(last, k))
+        last = k;
+    }
+
     /// What the index records of one rank file, packed as doubles (every id
     /// is exact below 2^32): has cells, first key (4), last key (4), then
     /// the counted lists of energy sums, receiver ids and section ids.
@@ -135,15 +147,7 @@ namespace cocoa::wave
     {
       FileContents c;
       for (const auto &k : s.dofs.keys)
-        if (!c.has_cells)
-          c.has_cells = true, c.first = k, c.last = k;
-        else
-          {
-            if (before(k, c.first))
-              c.first = k;
-            if (before(c.last, k))
-              c.last = k;
-          }
+        widen(c.has_cells, c.first, c.last, k);
       c.sums         = s.inelastic_sums;
       c.receiver_ids = s.receiver_ids;
       c.section_ids  = s.section_ids;
@@ -317,18 +321,7 @@ namespace cocoa::wave
     CheckpointNeeds needs;
     for (const auto &cell : tria.active_cell_iterators())
       if (cell->is_locally_owned())
-        {
-          const CellKey k = cell->id().to_binary<3>();
-          if (!needs.has_cells)
-            needs.has_cells = true, needs.first = k, needs.last = k;
-          else
-            {
-              if (before(k, needs.first))
-                needs.first = k;
-              if (before(needs.last, k))
-                needs.last = k;
-            }
-        }
+        widen(needs.has_cells, needs.first, needs.last, cell->id().to_binary<3>());
     if (receivers)
       receivers->local_ids(needs.receiver_ids, needs.section_ids);
     return needs;

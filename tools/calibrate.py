@@ -30,7 +30,7 @@ import argparse, math, os, subprocess, sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import numpy as np
-from cocoapy import CocoaReadError, read_h5, write_json  # noqa: E402
+from cocoapy import CocoaReadError, read_h5, read_prm, write_json  # noqa: E402
 
 
 def rayleigh_ratio(vp, vs):
@@ -165,25 +165,24 @@ def fit_q(dem, fem, c_r, theta_min=20.0, theta_max=100.0):
 
 
 def nominal_speeds(prm):
-    """P and S speed of the (first) material of a wave.parameters.prm."""
-    sec, vp, vs = [], None, None
-    for line in open(prm):
-        w = line.split("#")[0].split()
-        if not w:
-            continue
-        if w[0] == "subsection":
-            sec.append(" ".join(w[1:]))
-        elif w[0] == "end":
-            sec.pop()
-        elif w[0] == "set" and sec[-1:] == ["Material"]:
-            name, val = " ".join(w[1:]).split("=", 1)
-            if name.strip() == "P speed":
-                vp = float(val)
-            elif name.strip() == "S speed":
-                vs = float(val)
-    if vp is None or vs is None:
-        raise SystemExit(f"calibrate: no Wave/Material P and S speed in '{prm}'")
-    return vp, vs
+    """P and S speed of the material of a wave.parameters.prm (Wave/Material)."""
+    try:
+        p = read_prm(prm)
+        return float(p["Wave/Material/P speed"]), float(p["Wave/Material/S speed"])
+    except (CocoaReadError, KeyError, ValueError) as e:
+        raise SystemExit(f"calibrate: no Wave/Material P and S speed in '{prm}' ({e})")
+
+
+def load_cocoa_compare():
+    """tools/cocoa-compare as a module (a file without .py: loaded by path, so
+    that it finds cocoapy and the cocoa beside it through its __file__)."""
+    import importlib.machinery
+    import importlib.util
+    path = os.path.join(HERE, "cocoa-compare")
+    loader = importlib.machinery.SourceFileLoader("cocoa_compare", path)
+    module = importlib.util.module_from_spec(importlib.util.spec_from_loader("cocoa_compare", loader))
+    loader.exec_module(module)
+    return module
 
 
 def main():
@@ -205,11 +204,7 @@ def main():
                     help="stop after the speed fit and the comparison with the nominal run "
                          "(no calibrated wave runs)")
     a = ap.parse_args()
-    import importlib.util
-    spec = importlib.util.spec_from_loader("cocoa_compare", loader=None)
-    cmp_path = os.path.join(HERE, "cocoa-compare")
-    cc = {}
-    exec(compile(open(cmp_path).read(), cmp_path, "exec"), cc)
+    cc = vars(load_cocoa_compare())
     os.makedirs(a.out, exist_ok=True)
     mpirun = ["mpirun", "--oversubscribe", "-np", str(a.np)]
     if os.geteuid() == 0:

@@ -98,6 +98,32 @@ with h5py.File(h5, "w") as f:
     f.attrs["cocoa_version"], f.attrs["cocoa_revision"], f.attrs["parameters_hash"] = "1.0", "def", "0ff"
 check(cocoapy.provenance(like=h5)["cocoa_revision"] == "def", "provenance: from an HDF5 file's root attributes")
 check(cocoapy.provenance()["cocoa_version"] == "unknown", "provenance: 'unknown' without a cocoa file")
+# FNV-1a 64 reference values (Fowler, Noll, Vo): "" and "a"; of options, the JSON text with sorted keys
+check(cocoapy.parameters_hash({"b": 1, "a": 2}) == cocoapy.parameters_hash({"a": 2, "b": 1}),
+      "parameters_hash: independent of the options' order")
+
+
+def fnv1a(data):
+    h = 0xcbf29ce484222325
+    for c in data:
+        h = ((h ^ c) * 0x100000001b3) & 0xFFFFFFFFFFFFFFFF
+    return h
+
+
+quoted_a = fnv1a(b'"a"')
+check(fnv1a(b"") == 0xcbf29ce484222325 and fnv1a(b"a") == 0xaf63dc4c8601ec8c
+      and cocoapy.parameters_hash("a") == f"{quoted_a:016x}",
+      "parameters_hash: FNV-1a 64 of the JSON text (reference values for '' and 'a')")
+pv = cocoapy.provenance(like=[h5, src], tool="t", parameters={"x": 1}, code=("2.0", "rev"))
+check(pv["cocoa_version"] == "2.0" and pv["cocoa_revision"] == "rev"
+      and pv["parameters_hash"] == cocoapy.parameters_hash({"x": 1})
+      and pv["derived_from"] == [os.path.abspath(h5), os.path.abspath(src)],
+      "provenance: a script's own version and options, several files derived from")
+pv = cocoapy.provenance(like=[h5, src])
+check(pv["cocoa_revision"] == "def" and pv["derived_from"] == [os.path.abspath(h5), os.path.abspath(src)],
+      "provenance: several files, the cocoa members the first one's")
+check(raises(lambda: cocoapy.read_csv(c, numeric=["x", "nope", "gone"]), "t.csv", "'nope', 'gone'"),
+      "read_csv: the missing numeric columns named together")
 check(raises(lambda: cocoapy.write_json(out, {}, like=os.path.join(tmp, "none.json")), "none.json"),
       "write_json: a missing cocoa file is an error naming it")
 check(not os.path.exists(out + ".tmp"), "write_json: no temporary left behind")

@@ -16,11 +16,13 @@ with open("double.csv", "w") as f:
 cases = {
     "missing.csv": (None, r"'missing.csv' does not exist"),
     "empty.csv": ("", r"'empty.csv' is empty"),
-    "nocols.csv": ("theta_deg,depth_m\n10,0\n", r"lacks the column\(s\) peak_vr_m_s, peak_ar_m_s2, peak_ur_m, rise_time_s"),
-    "truncated.csv": (good + "10,0,0.1,1,0.01\n", r"line 2 of 'truncated.csv' has 5 cells, the header 8 \(truncated file\?\)"),
-    "text.csv": (good + "10,0,fast,1,0.01,0.1,0,0.1\n", r"line 2 of 'text.csv': 'fast' in column peak_vr_m_s is not a number"),
+    "nocols.csv": ("theta_deg,depth_m\n10,0\n", r"nocols.csv: no column\(s\) 'peak_vr_m_s', 'peak_ar_m_s2', 'peak_ur_m', 'rise_time_s' \(the header has theta_deg, depth_m\) \(is it a surface summary\? doc/exchange.md\)"),
+    "truncated.csv": (good + "10,0,0.1,1,0.01\n", r"truncated.csv, line 2: 5 fields, the header has 8"),
+    "text.csv": (good + "10,0,fast,1,0.01,0.1,0,0.1\n", r"text.csv, line 2: column 'peak_vr_m_s' = 'fast' is not a number"),
     "theta.csv": (good + "190,0,0.1,1,0.01,0.1,0,0.1\n", r"line 2 of 'theta.csv': theta_deg = 190.0 is outside \[0, 180\]"),
     "header_only.csv": (good, r"has a header but no receivers"),
+    "arrival.csv": (good + "10,0,0.1,1,0.01,0.1,0,late\n", r"'arrival.csv': 'late' in column arrival_time_s is not a number"),
+    "history_csv.csv": ("time,velocity\n0,1\n", r"history_csv.csv: no column\(s\) 'theta_deg',"),
 }
 failed = False
 for name, (text, pattern) in cases.items():
@@ -102,3 +104,29 @@ for folder, pattern in (("h_small_body", r"the bodies differ: 'h_long/surface_hi
     if not good_msg:
         sys.exit("FAIL: a mismatched history was not rejected with its message")
 print("ok: common window, --window, mismatched body and missing receivers verified")
+
+# compare.json is strict JSON (cocoapy.write_json) with its provenance: the
+# comparison's options hashed, the files compared; a history lacking a
+# dataset is refused naming the file and the dataset.
+def strict(path):
+    return json.load(open(path), parse_constant=lambda c: (_ for _ in ()).throw(ValueError(f"{path}: {c}")))
+
+
+pv = strict("cmp_window/compare.json")["provenance"]
+ok = (pv["written_by"] == "cocoa-compare" and re.fullmatch(r"[0-9a-f]{16}", pv["parameters_hash"])
+      and pv["derived_from"] == [os.path.abspath(f"{d}/surface_history.h5") for d in ("h_long", "h_short")]
+      and {"cocoa_version", "cocoa_revision", "created_utc"} <= set(pv))
+print(f"{'ok  ' if ok else 'FAIL'} compare.json's provenance: {pv}")
+if not ok:
+    sys.exit("FAIL: compare.json lacks its provenance")
+history("h_nodisp", 2.0, 84.0, 1.0)
+with h5py.File("h_nodisp/surface_history.h5", "a") as f:
+    del f["radial/displacement"]
+r = subprocess.run([sys.executable, exe, "h_long", "h_nodisp", "--out", "cmp_bad3", "--no-plot"],
+                   capture_output=True, text=True)
+msg = (r.stdout + r.stderr).strip()
+ok = r.returncode != 0 and re.search(r"h_nodisp/surface_history.h5: no dataset 'radial/displacement'", msg)
+print(f"{'ok  ' if ok else 'FAIL'} h_nodisp: {msg}")
+if not ok:
+    sys.exit("FAIL: a history lacking a dataset was not refused with its name")
+print("ok: compare.json's provenance, a missing dataset named")

@@ -26,7 +26,10 @@ echo "ok: installed $(find "$prefix" -type f | wc -l) files, prefix moved after 
 cp "$src/tests/coupling/prm/tiny_pipeline.prm" "$work/tiny_pipeline.prm"
 mkdir "$work/run"
 unset COCOA_DATA_DIR COCOA_MESH_DIR COCOA_BIN COCOA_SOURCE
-run="cd '$work/run' && '${COCOA_MPIEXEC:-mpirun}' -np 2 '$prefix/bin/cocoa' ../tiny_pipeline.prm"
+# then the installed cocoa-compare (a Python script finding tools/cocoapy in
+# share/cocoa/tools) compares the run's wave record with itself
+run="cd '$work/run' && '${COCOA_MPIEXEC:-mpirun}' -np 2 '$prefix/bin/cocoa' ../tiny_pipeline.prm \
+     && '$prefix/bin/cocoa-compare' results/tiny_pipeline/wave results/tiny_pipeline/wave --out compare --no-plot"
 if unshare -m true 2>/dev/null; then
   hide="mount -t tmpfs none '$build' && mount -t tmpfs none '$src'"
   echo "ok: the source tree $src and the build tree $build are hidden during the run"
@@ -46,3 +49,10 @@ revision=$(/usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv[1
            "$work/run/results/tiny_pipeline/report/summary.json") || fail "summary.json has no provenance"
 "$prefix/bin/cocoa" --version | grep -qF "(git $revision)" || fail "summary.json's revision '$revision' is not cocoa --version's"
 echo "ok: the installed cocoa ran the tiny pipeline from an empty folder (revision $revision)"
+/usr/bin/python3 - "$work/run/compare/compare.json" "$revision" <<'PY' || fail "the installed cocoa-compare's compare.json"
+import json, sys
+c = json.load(open(sys.argv[1]))
+assert c["rms_log10_ratio_peak_vr_m_s"] == 0 and c["n_bins"] > 0, c
+assert c["provenance"]["cocoa_revision"] == sys.argv[2] and c["provenance"]["written_by"] == "cocoa-compare", c["provenance"]
+print(f"ok: the installed cocoa-compare compared the run's wave record with itself ({c['n_bins']} bins, RMS 0)")
+PY

@@ -21,6 +21,7 @@ from .prm import read_prm
 from .fits import read_fits
 from .hdf5 import read_h5, h5_bytes
 from .results import Run, read_json
-from .jsonio import provenance, write_json
+from .jsonio import parameters_hash, provenance, write_json
 
-__all__ = ["CocoaReadError", "read_csv", "read_prm", "read_fits", "read_h5", "read_json", "write_json", "provenance", "Run"]
+__all__ = ["CocoaReadError", "read_csv", "read_prm", "read_fits", "read_h5", "read_json", "write_json", "provenance",
+           "parameters_hash", "Run"]

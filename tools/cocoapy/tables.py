@@ -12,8 +12,8 @@ def read_csv(path, numeric=None):
     every entry is a number (empty and 'nan' entries read as NaN) becomes a
     float array, any other stays an array of str; @p numeric, a list of
     column names, must be numbers (an error names the first entry that is
-    not). Lines with more or fewer fields than the header are an error
-    naming the line."""
+    not; the missing ones are named together). Lines with more or fewer
+    fields than the header are an error naming the line."""
     try:
         f = open(path, newline="")
     except OSError as e:
@@ -23,6 +23,10 @@ def read_csv(path, numeric=None):
     if not rows or not rows[0]:
         raise CocoaReadError(f"{path}: no header line")
     head, body = [h.strip() for h in rows[0]], rows[1:]
+    missing = [n for n in numeric or [] if n not in head]
+    if missing:
+        raise CocoaReadError(f"{path}: no column(s) {', '.join(repr(n) for n in missing)} "
+                             f"(the header has {', '.join(head)})")
     for i, r in enumerate(body, start=2):
         if len(r) != len(head):
             raise CocoaReadError(f"{path}, line {i}: {len(r)} fields, the header has {len(head)}")
@@ -36,9 +40,6 @@ def read_csv(path, numeric=None):
                 bad = next(i for i, v in enumerate(vals) if not _is_number(v))
                 raise CocoaReadError(f"{path}, line {bad + 2}: column '{name}' = '{vals[bad]}' is not a number")
             out[name] = np.array(vals, dtype=str)
-    for name in numeric or []:
-        if name not in out:
-            raise CocoaReadError(f"{path}: no column '{name}' (the header has {', '.join(head)})")
     return out
 
 

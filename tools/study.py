@@ -21,12 +21,12 @@ theta_bins.csv, and writes into the study folder:
   study_*.png       peak radial velocity and acceleration versus theta for
                     every run (and the extrapolation).
 """
-import argparse, json, math, os, subprocess, sys
+import argparse, math, os, subprocess, sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import cocoa_plots as cp
 import numpy as np
-from cocoapy import read_json, write_json  # noqa: E402
+from cocoapy import CocoaReadError, read_json, write_json  # noqa: E402
 
 METRICS = ["median_peak_vr_m_s", "median_peak_ar_m_s2", "median_peak_ur_m", "median_rise_time_s",
            "median_arrival_time_s"]
@@ -69,7 +69,10 @@ def main():
                          "tools/slurm/cocoa-study-array.sbatch) and stop; a later call "
                          "without --task skips the complete runs and writes the tables")
     a = ap.parse_args()
-    st = json.load(open(a.study))
+    try:
+        st = read_json(a.study)
+    except CocoaReadError as e:
+        sys.exit(f"study: {e}")
     for key in ("name", "base", "runs"):
         if key not in st:
             sys.exit(f"study: '{a.study}' lacks the key '{key}'")

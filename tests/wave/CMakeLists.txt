@@ -32,6 +32,13 @@ cocoa_script_test(NAME wave.checkpoint_implicit NP 2
   COMMAND ${COCOA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_checkpoint.py --implicit)
 set_tests_properties(wave.checkpoint_implicit PROPERTIES TIMEOUT 300)
 
+# Issue 21: the nominal case's wave snapshots (prm/dimorphos.prm's snapshot
+# interval, on a coarse mesh) open in ParaView's readers (python3-paraview)
+# and show the field surface_history.h5 records.
+cocoa_script_test(NAME wave.snapshots_paraview NP 2
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_snapshots_nominal.sh ${CMAKE_BINARY_DIR}/bin
+          ${CMAKE_SOURCE_DIR}/prm/dimorphos.prm)
+
 # A .prm + expected output test (regression guard at a stated tolerance:
 # the per-theta-bin metrics to 1e-7 relative).
 cocoa_prm_test(NAME wave.small EXE cocoa-wave PRM ${CMAKE_CURRENT_SOURCE_DIR}/prm/small.prm

@@ -16,12 +16,15 @@ with open("double.csv", "w") as f:
 cases = {
     "missing.csv": (None, r"'missing.csv' does not exist"),
     "empty.csv": ("", r"'empty.csv' is empty"),
-    "nocols.csv": ("theta_deg,depth_m\n10,0\n", r"nocols.csv: no column\(s\) 'peak_vr_m_s', 'peak_ar_m_s2', 'peak_ur_m', 'rise_time_s' \(the header has theta_deg, depth_m\) \(is it a surface summary\? doc/exchange.md\)"),
+    "nocols.csv": ("theta_deg,depth_m\n10,0\n",
+                   r"nocols.csv: no column\(s\) 'peak_vr_m_s', 'peak_ar_m_s2', 'peak_ur_m', 'rise_time_s' "
+                   r"\(the header has theta_deg, depth_m\) \(is it a surface summary\? doc/exchange.md\)"),
     "truncated.csv": (good + "10,0,0.1,1,0.01\n", r"truncated.csv, line 2: 5 fields, the header has 8"),
     "text.csv": (good + "10,0,fast,1,0.01,0.1,0,0.1\n", r"text.csv, line 2: column 'peak_vr_m_s' = 'fast' is not a number"),
     "theta.csv": (good + "190,0,0.1,1,0.01,0.1,0,0.1\n", r"line 2 of 'theta.csv': theta_deg = 190.0 is outside \[0, 180\]"),
     "header_only.csv": (good, r"has a header but no receivers"),
-    "arrival.csv": (good + "10,0,0.1,1,0.01,0.1,0,late\n", r"'arrival.csv': 'late' in column arrival_time_s is not a number"),
+    "arrival.csv": (good + "10,0,0.1,1,0.01,0.1,0,late\n",
+                    r"'arrival.csv': 'late' in column arrival_time_s is not a number"),
     "history_csv.csv": ("time,velocity\n0,1\n", r"history_csv.csv: no column\(s\) 'theta_deg',"),
 }
 failed = False

@@ -3,9 +3,9 @@
 show the wave field the stage computed.
 
 For a wave stage folder (its wave.parameters.prm, wave_summary.json,
-surface_history.h5 and snapshots/): snapshots.pvd lists one snapshot per
-'Snapshot interval' from 0 to the end time (the step nearest each multiple:
-within a time step of it); ParaView's PVD reader reports those times; at
+surface_history.h5 and snapshots/): snapshots.pvd lists one snapshot every
+round('Snapshot interval' / dt) steps from step 0 to the last step;
+ParaView's PVD reader reports those times; at
 each of them ParaView's data set has the points and cells that the .vtu
 pieces' headers announce (every rank's piece present), the arrays
 displacement (3), velocity (3) and radial_velocity (1), radial_velocity =
@@ -105,11 +105,15 @@ def main():
 
     listed = [(float(d.get("timestep")), d.get("file")) for d in ET.parse(pvd).getroot().iter("DataSet")]
     times = np.array([t for t, _ in listed])
-    n_expected = int(np.floor(t_end / interval + 1e-6)) + 1
-    check(len(listed) == n_expected and len(listed) >= a.min_snapshots
-          and np.all(np.abs(times - interval * np.arange(len(times))) <= dt * (1 + 1e-9)),
+    # the stage writes a snapshot every round(interval / dt) steps, from step 0
+    # to the last step (src/wave/wave_solver.cc)
+    every = max(1, int(np.floor(interval / dt + 0.5)))
+    expected = dt * np.arange(0, int(summary["steps"]) + 1, every)
+    check(len(times) == len(expected) and len(times) >= a.min_snapshots
+          and np.allclose(times, expected, rtol=1e-5, atol=1e-12),
           f"snapshots.pvd lists {len(listed)} snapshots at {', '.join(f'{t:g}' for t in times)} s "
-          f"(every {interval:g} s to {t_end:g} s: {n_expected}, within dt = {dt:.3g} s; at least {a.min_snapshots})")
+          f"(every {every} steps of {dt:.6g} s, the nearest to {interval:g} s, to step {int(summary['steps'])}: "
+          f"{len(expected)}; at least {a.min_snapshots})")
     check(sorted(glob.glob(os.path.join(folder, "*.tmp*"))) == [], "no temporary files left in snapshots/")
 
     with h5py.File(os.path.join(wave, "surface_history.h5"), "r") as f:

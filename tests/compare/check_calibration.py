@@ -40,3 +40,19 @@ print(f"calibrated v_p = {fit['p_speed_m_s']:.4g} m/s ({100 * ep:+.2f} %), v_s =
       f"({100 * es:+.2f} %), Rayleigh {fit['rayleigh_speed_m_s']:.4g} m/s")
 assert abs(ep) < 0.05 and abs(es) < 0.05, "the calibration does not recover the known speeds within 5 %"
 print("ok: calibration recovers known speeds")
+
+# calibrate's own comparisons (before/after, written into its results) run
+# cocoa-compare as a module: they work, and give what the command gives
+# (loaded with exec() and no __file__ they stopped in a NameError).
+import json  # noqa: E402
+
+vp0, vs0 = calibrate.nominal_speeds("calib_nominal/wave.parameters.prm")
+assert (vp0, vs0) == (100.0, 60.0), (vp0, vs0)
+s = calibrate.load_cocoa_compare().compare("calib_known", "calib_nominal", "calib_compare_module", plot=False)
+r = subprocess.run([sys.executable, f"{bin_dir}/cocoa-compare", "calib_known", "calib_nominal",
+                    "--out", "calib_compare_cli", "--no-plot"], capture_output=True, text=True)
+cli = json.load(open("calib_compare_cli/compare.json"))
+s.pop("provenance"), cli.pop("provenance")
+assert r.returncode == 0 and s == cli and s["n_bins"] > 0, (r.stderr, s, cli)
+print(f"ok: calibrate's cocoa-compare (a module) equals the command ({s['n_bins']} bins; "
+      f"RMS log10 peak v_r {s['rms_log10_ratio_peak_vr_m_s']:.4f}); nominal speeds {vp0:g}, {vs0:g} m/s")

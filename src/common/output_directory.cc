@@ -50,13 +50,30 @@ namespace cocoa
       throw InputError(msg);
     }
 
-    /// The temporaries NAME.tmp-PID (AtomicFile) under @p dir whose process
-    /// is gone: what a kill -9 or a node failure left (no handler ran).
-    /// Those of a live process on this host are kept.
+    /// This host's name (the temporaries' names carry it).
+    std::string
+    host_name()
+    {
+      char name[256] = {0};
+      if (::gethostname(name, sizeof name - 1) != 0 || name[0] == 0)
+        return "localhost";
+      return name;
+    }
+
+    /// The temporaries NAME.tmp-HOST-PID (AtomicFile) under @p dir whose
+    /// process is gone: what a kill -9 or a node failure left (no handler
+    /// ran). Those of a live process, and other hosts', are kept.
     void
     remove_stale_temporaries(const std::string &dir)
     {
-      static const std::regex temporary(".+\\.tmp-([0-9]+)");
+      // NAME.tmp-HOST-PID (this code's), or NAME.tmp-PID (earlier runs',
+      // taken as this host's). Only this host's temporaries of processes
+      // that no longer run are removed: on a shared file system another
+      // node's process (a requeued job's old allocation still draining)
+      // may be writing its own.
+      static const std::regex with_host(".+\\.tmp-(.+)-([0-9]{1,9})");
+      static const std::regex without_host(".+\\.tmp-([0-9]{1,9})");
+      const std::string       host = host_name();
       std::error_code         ec;
       std::vector<fs::path>   stale;
       for (fs::recursive_directory_iterator it(
@@ -67,11 +84,14 @@ namespace cocoa
         {
           std::smatch       m;
           const std::string name = it->path().filename().string();
-          if (!std::regex_match(name, m, temporary) || !it->is_regular_file(ec))
+          long              pid  = 0;
+          if (std::regex_match(name, m, without_host))
+            pid = std::stol(m[1].str());
+          else if (std::regex_match(name, m, with_host) && m[1].str() == host)
+            pid = std::stol(m[2].str());
+          if (pid <= 0 || !it->is_regular_file(ec))
             continue;
-          const long pid = std::stol(m[1].str());
-          if (pid > 0 && pid != long(::getpid()) && ::kill(pid_t(pid), 0) == -1 &&
-              errno == ESRCH)
+          if (pid != long(::getpid()) && ::kill(pid_t(pid), 0) == -1 && errno == ESRCH)
             stale.push_back(it->path());
         }
       for (const auto &p : stale)
@@ -81,7 +101,7 @@ namespace cocoa
 
   AtomicFile::AtomicFile(const std::string &final_path)
     : final_path(final_path)
-    , temp_path(final_path + ".tmp-" + std::to_string(::getpid()))
+    , temp_path(final_path + ".tmp-" + host_name() + "-" + std::to_string(::getpid()))
   {
     register_temporary(temp_path); // removed if a signal ends the run
   }

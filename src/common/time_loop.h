@@ -1,7 +1,8 @@
 // One time loop for every time-stepping stage (issue 15, item 1).
 //
 // A Stepper advances its state by one step. Observers read that state at
-// their moments and never change it (they see it const): before a step
+// their moments and never change it (the loop hands it to them const; they
+// keep their own records: histories, tallies, files): before a step
 // (the state at t_n), after it (at t_{n+1}). After each whole step the loop
 // reports progress and, before the last step, polls for a signal; a
 // checkpoint writer runs at its schedule and at a signal, and then the

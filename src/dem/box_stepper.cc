@@ -19,8 +19,9 @@ namespace cocoa::dem
   {
     // With launch removal, in runs of steps up to the next check, so that
     // the run can end there. The clock is the simulation's.
-    const unsigned long last = sim.step() + n;
-    while (last > sim.step() && !ended)
+    const unsigned long last  = sim.step() + n;
+    bool                go_on = true;
+    while (last > sim.step() && !ended && go_on)
       {
         const unsigned long k = sim.step();
         const unsigned long m =
@@ -33,7 +34,8 @@ namespace cocoa::dem
               removal.apply(s, launches, floor);
               ended = removal.finished(s, floor);
             }
-          step_done({step, s.time()});
+          // (false only at the last step or once ended: the end of this run of steps)
+          go_on = step_done({step, s.time()});
         });
       }
   }

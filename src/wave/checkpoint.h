@@ -5,10 +5,13 @@
 // run's identity, the step, the rank count, each rank file's SHA-256, and
 // what a run on another number of ranks needs to pick the files it reads:
 // each rank file's range of cells (its first and last cell id in the order
-// of CellId::operator<, the order of p4est's space-filling curve on one
-// coarse mesh, along which p4est cuts the partition: each rank's cells form
-// one range), its receivers' and cross-section points' ids and its
-// quadrature-point energy sums.
+// of CellId::operator<: within one coarse cell the order of p4est's
+// space-filling curve, along which p4est cuts the partition; across coarse
+// cells CellId orders by deal.II's coarse-cell index while p4est may order
+// its trees otherwise, so a range can span other ranks' cells: a rank then
+// reads a file more than it needs, never misses a cell, since every cell
+// it owns lies in its old file's range and in its own), its receivers' and
+// cross-section points' ids and its quadrature-point energy sums.
 // A kill at any moment leaves the previous checkpoint whole: a new
 // checkpoint's rank files carry its step in their names, and the older ones
 // are removed only after the new index is in place.

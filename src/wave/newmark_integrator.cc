@@ -224,7 +224,7 @@ namespace cocoa::wave
     void
     force(double t, VectorType &f) const;
 
-    const NewmarkProblem &        p;
+    const NewmarkProblem          p; // (a copy: it outlives the caller's)
     VectorType &                  u;
     VectorType &                  v;
     std::unique_ptr<LinearSystem> system;

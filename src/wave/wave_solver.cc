@@ -785,20 +785,27 @@ namespace cocoa::wave
   class WaveSolver::Impl::Implicit : public Stepper<WaveState>
   {
   public:
-    explicit Implicit(Impl &w)
+    Implicit(Impl &w, bool verbose)
       : w(w)
     {
       if (!w.body_forces.empty())
         throw std::logic_error("the implicit scheme takes no body forces");
-      problem = std::make_unique<NewmarkProblem>(NewmarkProblem{
-        w.mapping, w.dof_handler, w.constraints, w.material_fn, *w.op, w.mass,
-        w.time_function ? &w.load : nullptr, w.time_function.get(), w.s.source.momentum, w.dt,
-        w.s.end_time});
+      const NewmarkProblem problem{w.mapping,
+                                   w.dof_handler,
+                                   w.constraints,
+                                   w.material_fn,
+                                   *w.op,
+                                   w.mass,
+                                   w.time_function ? &w.load : nullptr,
+                                   w.time_function.get(),
+                                   w.s.source.momentum,
+                                   w.dt,
+                                   w.s.end_time};
       NewmarkSettings ns;
       ns.backend        = w.s.implicit.backend;
       ns.preconditioner = w.s.implicit.preconditioner;
       ns.tolerance      = w.s.implicit.tolerance;
-      w.newmark = std::make_unique<NewmarkIntegrator>(*problem, ns, w.u, w.v, w.verbose);
+      w.newmark = std::make_unique<NewmarkIntegrator>(problem, ns, w.u, w.v, verbose);
       st.u      = &w.u;
       st.v      = &w.v;
       st.a      = &w.newmark->acceleration();
@@ -865,7 +872,6 @@ namespace cocoa::wave
 
   private:
     Impl &                          w;
-    std::unique_ptr<NewmarkProblem> problem;
     WaveState                       st;
     double                          bu_old   = 0;
     bool                            bu_valid = false;
@@ -1027,7 +1033,7 @@ namespace cocoa::wave
     Schedule                            energy, rows;
     if (s.scheme == "implicit")
       {
-        stepper = std::make_unique<Implicit>(*this);
+        stepper = std::make_unique<Implicit>(*this, verbose && out);
         energy  = Schedule::every(1);
         rows    = Schedule::every(sample);
       }
@@ -1041,6 +1047,12 @@ namespace cocoa::wave
       }
     const unsigned long start =
       out && s.checkpoint_resume ? resume(*out, receivers.get(), snapshots.get(), energy_csv) : 0;
+    const Schedule snapshot_steps = Schedule::interval(s.output.snapshot_interval, dt);
+    if (snapshots && start > 0 && snapshot_steps.due(start) &&
+        (snapshots->written().empty() ||
+         snapshots->written().back().first < start * dt - 0.5 * dt))
+      snapshots->write(start * dt, u, v); // (a checkpoint of the earlier loop, which wrote it
+                                          // after resuming)
     if (start == 0) // the state at t = 0
       {
         if (receivers && newmark)

@@ -38,6 +38,7 @@ import random
 import re
 import shutil
 import signal
+import socket
 import subprocess
 import sys
 import time
@@ -119,6 +120,7 @@ if "wave" in PARTS:
     wave_length = time.time() - t0
     expect("the uninterrupted wave completes", rc == 0, log)
     print(f"     uninterrupted wave: {wave_length:.1f} s")
+    n_resumed = 0
     for seed in range(1, WAVE_SEEDS + 1):
         out = copy("wave_kill")
         at = random.Random(100 + seed).uniform(0.1, 0.9) * wave_length
@@ -145,6 +147,11 @@ if "wave" in PARTS:
                "started again (no checkpoint yet)")
         expect(f"wave seed {seed}: kill -9 at {at:.1f} s, {how}: equal to the uninterrupted wave",
                not bad, ", ".join(bad) + "\n" + log)
+        n_resumed += bool(resumed)
+    # Kills before the first checkpoint or after the stage completed test no
+    # resume: at least one seed must have resumed from a checkpoint.
+    expect(f"wave: {n_resumed} of {WAVE_SEEDS} kills resumed from a checkpoint (at least 1)",
+           n_resumed >= 1)
 
 # 1c. kill -9 and SIGTERM aimed inside the dispersion stage (the tiny one
 # takes 0.03 s, so that the kills above never land in it): 40,000
@@ -225,11 +232,19 @@ if "dispersion" in PARTS:
         left = h.temporaries(out)
         # A temporary a killed process left behind (NAME.tmp-PID of a pid no
         # process has): the rerun must remove it with its own.
+        # Both namings (NAME.tmp-PID of earlier runs, NAME.tmp-HOST-PID), and
+        # one of another host, which must be kept (on a shared file system
+        # that host's process may still be writing it).
         pid = dead_pid()
-        planted = os.path.join(out, "dispersion", f"states.h5.tmp-{pid}")
-        with open(planted, "wb") as f:
-            f.write(b"partial")
+        for name in (f"states.h5.tmp-{pid}", f"states.h5.tmp-{socket.gethostname()}-{pid}",
+                     f"states.h5.tmp-another-node-{pid}"):
+            with open(os.path.join(out, "dispersion", name), "wb") as f:
+                f.write(b"partial")
         rc, log = run_fixture(out, *DISPERSION)
+        other = os.path.join(out, "dispersion", f"states.h5.tmp-another-node-{pid}")
+        expect(f"dispersion seed {seed}: another host's temporary kept", os.path.exists(other))
+        if os.path.exists(other):
+            os.remove(other)
         bad = h.differences(out, disp_ref, **DISPERSION_FILES) if rc == 0 else ["(the rerun failed)"]
         what = (f"dispersion seed {seed}: kill -9 at {frac:.2f} of the stage "
                 f"({frac * stage_length:.1f} s in; already written: {written or 'nothing'}; "

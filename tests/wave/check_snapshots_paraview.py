@@ -159,7 +159,7 @@ def main():
             check(t == 0 and np.abs(u).max() == 0 and vmax == 0, "t = 0: displacement and velocity zero")
             continue
         check(vmax > 0 and np.abs(u).max() > 0, f"t = {t:g} s: the field is not zero (|v| up to {vmax:.3g} m/s)")
-        if t > h_t[-1] + 1e-12:
+        if t > h_t[-1] + 1e-9 * max(1.0, t):
             print(f"note t = {t:g} s: after the surface record's last sample ({h_t[-1]:g} s): not probed")
             continue
         got, valid = probe_at(r, h_pos[deep], t)
@@ -186,8 +186,9 @@ def recorded(h_t, h_vel, which, t):
     """The receivers' velocity at time @p t from surface_history.h5's samples
     (linear between the two around it)."""
     j = int(np.searchsorted(h_t, t))
-    if j < len(h_t) and abs(h_t[j] - t) < 1e-9 * max(1.0, t):
-        return h_vel[j][which]
+    for k in (j - 1, j):  # a sample at t (to round-off), either side
+        if 0 <= k < len(h_t) and abs(h_t[k] - t) < 1e-9 * max(1.0, t):
+            return h_vel[k][which]
     w = (t - h_t[j - 1]) / (h_t[j] - h_t[j - 1])
     return (1 - w) * h_vel[j - 1][which] + w * h_vel[j][which]
 

@@ -65,6 +65,17 @@ namespace cocoa::wave
       throw InputError(msg);
     }
 
+    /// The message for an index that cannot be read, and what to do.
+    std::string
+    unreadable_index(const std::string &dir, std::string why)
+    {
+      if (!why.empty() && why.back() != '.')
+        why += '.';
+      return "The wave checkpoint's index '" + checkpoint_index(dir) + "' cannot be read: " + why +
+             " Remove it (and the wave_checkpoint.step*.h5 files next to it) to start the wave "
+             "stage from the beginning.";
+    }
+
     using Checksum = std::array<char, 80>;
 
     /// 3: 2, and the index records what each rank file holds (its cell
@@ -367,10 +378,7 @@ namespace cocoa::wave
         }
       catch (const std::exception &e)
         {
-          error = "The wave checkpoint's index '" + checkpoint_index(dir) +
-                  "' cannot be read: " + e.what() +
-                  " Remove it (and the wave_checkpoint.step*.h5 files next to it) to start "
-                  "the wave stage from the beginning.";
+          error = unreadable_index(dir, e.what());
         }
     throw_collective(error, comm);
     MPI_Bcast(head, 5, MPI_DOUBLE, 0, comm);
@@ -404,10 +412,7 @@ namespace cocoa::wave
           }
         catch (const std::exception &e)
           {
-            error = "The wave checkpoint's index '" + checkpoint_index(dir) +
-                    "' cannot be read: " + e.what() +
-                    ". Remove it (and the wave_checkpoint.step*.h5 files next to it) to start "
-                    "the wave stage from the beginning.";
+            error = unreadable_index(dir, e.what());
           }
         throw_collective(error, comm);
       }

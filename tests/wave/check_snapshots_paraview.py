@@ -31,6 +31,9 @@ import h5py
 import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
+# The one-block unwrapping of ParaView's reader output, shared with the XDMF test.
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
+from check_xdmf_paraview import dataset_of  # noqa: E402
 from cocoapy import read_prm  # noqa: E402
 
 try:
@@ -48,19 +51,6 @@ def check(cond, what):
     if not cond:
         failures.append(what)
     return cond
-
-
-def dataset_of(output):
-    """The one data set of a reader's output (plain, or a one-block composite)."""
-    if output.IsA("vtkCompositeDataSet"):
-        it = output.NewIterator()
-        it.InitTraversal()
-        blocks = []
-        while not it.IsDoneWithTraversal():
-            blocks.append(it.GetCurrentDataObject())
-            it.GoToNextItem()
-        return blocks[0] if len(blocks) == 1 else None
-    return output
 
 
 def piece_sizes(folder, pvtu):

@@ -120,6 +120,33 @@ namespace cocoa
     return any;
   }
 
+  PipelinedSignalPoll::PipelinedSignalPoll(MPI_Comm comm)
+    : comm(comm)
+  {}
+
+  PipelinedSignalPoll::~PipelinedSignalPoll()
+  {
+    if (request != MPI_REQUEST_NULL)
+      MPI_Wait(&request, MPI_STATUS_IGNORE);
+  }
+
+  int
+  PipelinedSignalPoll::operator()()
+  {
+    int agreed = 0;
+    if (request != MPI_REQUEST_NULL)
+      {
+        MPI_Wait(&request, MPI_STATUS_IGNORE);
+        agreed = any;
+      }
+    if (agreed && !received)
+      received = agreed;
+    mine = received;
+    any  = 0;
+    MPI_Iallreduce(&mine, &any, 1, MPI_INT, MPI_MAX, comm, &request);
+    return agreed;
+  }
+
   int
   interrupt_exit_code(int signal)
   {

@@ -30,6 +30,33 @@ namespace cocoa
   int
   agreed_interrupt_signal(MPI_Comm comm);
 
+  /// agreed_interrupt_signal() one poll late, without making any rank wait
+  /// for the others: each call completes the non-blocking reduction the
+  /// previous call started (by then every rank has started it: a time step
+  /// with its ghost exchange lies between) and starts the next, so a signal
+  /// received before poll k stops every rank alike at poll k + 1. Every
+  /// rank must poll equally often (collective); the reduction still in
+  /// flight is completed on destruction.
+  class PipelinedSignalPoll
+  {
+  public:
+    explicit PipelinedSignalPoll(MPI_Comm comm);
+    ~PipelinedSignalPoll();
+    PipelinedSignalPoll(const PipelinedSignalPoll &) = delete;
+    PipelinedSignalPoll &
+    operator=(const PipelinedSignalPoll &) = delete;
+
+    /// The signal any rank had received by the previous call (0: none, and
+    /// at the first call).
+    int
+    operator()();
+
+  private:
+    MPI_Comm    comm;
+    MPI_Request request = MPI_REQUEST_NULL;
+    int         mine = 0, any = 0;
+  };
+
   /// The exit code of a run ended by @p signal: 128 + signal.
   int
   interrupt_exit_code(int signal);

@@ -22,6 +22,8 @@
 
 #include "common/progress.h"
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <functional>
 #include <stdexcept>
@@ -151,6 +153,77 @@ namespace cocoa
     }
   };
 
+  /// Wall time [s] a loop spent in each of its parts, by name: "step" (the
+  /// stepper's own work; for a batch stepper its whole call less the
+  /// after-step work), each observer's name (unnamed ones count as
+  /// "observers"), "progress", "signal poll" and "checkpoint". What the
+  /// production run costs beyond its kernel (issue 16, item 6).
+  class LoopTimes
+  {
+  public:
+    void
+    add(const std::string &part, double seconds)
+    {
+      auto it =
+        std::find_if(parts.begin(), parts.end(), [&](const auto &p) { return p.first == part; });
+      if (it == parts.end())
+        parts.emplace_back(part, seconds);
+      else
+        it->second += seconds;
+    }
+
+    /// The parts in the order they first took time.
+    const std::vector<std::pair<std::string, double>> &
+    all() const
+    {
+      return parts;
+    }
+
+    /// The time of @p part (0 if it never ran).
+    double
+    of(const std::string &part) const
+    {
+      for (const auto &p : parts)
+        if (p.first == part)
+          return p.second;
+      return 0;
+    }
+
+    /// Every part but "step".
+    double
+    besides_step() const
+    {
+      double t = 0;
+      for (const auto &p : parts)
+        if (p.first != "step")
+          t += p.second;
+      return t;
+    }
+
+  private:
+    std::vector<std::pair<std::string, double>> parts;
+  };
+
+  /// Runs @p f and adds its wall time to @p part of @p times (also when it
+  /// throws).
+  template <typename F>
+  void
+  timed(LoopTimes &times, const std::string &part, F &&f)
+  {
+    struct Add
+    {
+      LoopTimes                            &times;
+      const std::string                    &part;
+      std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+      ~Add()
+      {
+        times.add(part,
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+      }
+    } add{times, part};
+    f();
+  }
+
   template <typename State>
   class TimeLoop
   {
@@ -164,20 +237,21 @@ namespace cocoa
       , t0(t0)
     {}
 
-    /// @p observe reads the state at t_n before the steps n in @p when.
+    /// @p observe reads the state at t_n before the steps n in @p when; its
+    /// wall time counts under @p name in times().
     TimeLoop &
-    before_step(Schedule when, Observer observe)
+    before_step(Schedule when, Observer observe, std::string name = "observers")
     {
-      before.push_back({std::move(when), std::move(observe)});
+      before.push_back({std::move(when), std::move(observe), std::move(name)});
       return *this;
     }
 
     /// @p observe reads the state at t_{n+1} after the steps whose end n+1
-    /// is in @p when.
+    /// is in @p when; its wall time counts under @p name in times().
     TimeLoop &
-    after_step(Schedule when, Observer observe)
+    after_step(Schedule when, Observer observe, std::string name = "observers")
     {
-      after.push_back({std::move(when), std::move(observe)});
+      after.push_back({std::move(when), std::move(observe), std::move(name)});
       return *this;
     }
 
@@ -187,7 +261,7 @@ namespace cocoa
     TimeLoop &
     checkpoint(Schedule when, bool at_signal, Observer write)
     {
-      checkpoints.push_back({std::move(when), std::move(write)});
+      checkpoints.push_back({std::move(when), std::move(write), "checkpoint"});
       checkpoint_at_signal = checkpoint_at_signal || at_signal;
       return *this;
     }
@@ -229,8 +303,8 @@ namespace cocoa
           const LoopClock now = {n, clock_time(n)};
           for (const auto &o : before)
             if (o.when.due(n))
-              o.observe(now, stepper.state());
-          stepper.advance(now, dt);
+              timed(o.name, [&] { o.observe(now, stepper.state()); });
+          timed("step", [&] { stepper.advance(now, dt); });
           ++n;
           if (!step_done({n, clock_time(n)}, stepper))
             break;
@@ -247,13 +321,18 @@ namespace cocoa
       check_start(first);
       if (!before.empty())
         throw std::logic_error("TimeLoop: a batch stepper takes no before-step observers");
-      unsigned long last = first;
+      unsigned long last    = first;
+      const double  besides = loop_times.besides_step();
       if (first < n_steps)
-        stepper.advance_steps({first, clock_time(first)}, n_steps - first, dt,
-                              [&](const LoopClock &next) {
-                                last = next.step;
-                                return step_done(next, stepper);
-                              });
+        timed("step", [&] {
+          stepper.advance_steps({first, clock_time(first)}, n_steps - first, dt,
+                                [&](const LoopClock &next) {
+                                  last = next.step;
+                                  return step_done(next, stepper);
+                                });
+        });
+      // (the after-step work ran inside the stepper's call)
+      loop_times.add("step", -(loop_times.besides_step() - besides));
       return last - first;
     }
 
@@ -270,12 +349,26 @@ namespace cocoa
       return n_steps;
     }
 
+    /// Where the wall time of the runs so far went.
+    const LoopTimes &
+    times() const
+    {
+      return loop_times;
+    }
+
   private:
     void
     check_start(unsigned long first) const
     {
       if (first > n_steps)
         throw std::logic_error("TimeLoop: the restart step lies after the last step");
+    }
+
+    template <typename F>
+    void
+    timed(const std::string &part, F &&f)
+    {
+      cocoa::timed(loop_times, part, std::forward<F>(f));
     }
 
     /// What follows a step, with the clock after it: the after-step
@@ -287,18 +380,22 @@ namespace cocoa
     {
       for (const auto &o : after)
         if (o.when.due(next.step))
-          o.observe(next, stepper.state());
+          timed(o.name, [&] { o.observe(next, stepper.state()); });
       if (progress_line && progress_when.due(next.step))
-        progress_line->update(next.step, next.time,
-                              progress_extra ? progress_extra(stepper.state()) : "");
+        timed("progress", [&] {
+          progress_line->update(next.step, next.time,
+                                progress_extra ? progress_extra(stepper.state()) : "");
+        });
       if (stepper.finished() || next.step >= n_steps)
         return false;
-      const int signal  = poll_signal ? poll_signal() : 0;
-      bool      written = false;
+      int signal = 0;
+      if (poll_signal)
+        timed("signal poll", [&] { signal = poll_signal(); });
+      bool written = false;
       for (const auto &c : checkpoints)
         if (c.when.due(next.step) || (signal && checkpoint_at_signal))
           {
-            c.observe(next, stepper.state());
+            timed(c.name, [&] { c.observe(next, stepper.state()); });
             written = true;
           }
       if (written)
@@ -313,8 +410,9 @@ namespace cocoa
 
     struct Scheduled
     {
-      Schedule when;
-      Observer observe;
+      Schedule    when;
+      Observer    observe;
+      std::string name;
     };
     unsigned long                               n_steps;
     double                                      dt, t0;
@@ -325,5 +423,6 @@ namespace cocoa
     Progress                                   *progress_line = nullptr;
     std::function<std::string(const State &)>   progress_extra;
     Schedule                                    progress_when;
+    LoopTimes                                   loop_times;
   };
 } // namespace cocoa

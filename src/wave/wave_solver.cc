@@ -126,6 +126,8 @@ namespace cocoa::wave
     std::array<double, 2> patch_dots(const VectorType &a, const VectorType &b) const;
     double initial_energy();
     void   check_plastic_state() const;
+    /// The parts of the loop's wall time over the ranks (collective).
+    void   share_loop_times(RunSummary &summary) const;
     void   describe_rheology();
     /// The fields a checkpoint holds: u and v, and a for Newmark.
     std::vector<VectorType *> state_fields();
@@ -569,26 +571,35 @@ namespace cocoa::wave
     // After the step: u = u_{n+1}, v = v_{n+1/2}, ku = K(u_n) (the internal
     // force of the step, elastic or not).
     double ke_half = 0, pe_disc = 0, ke_n = 0, pe_n = 0;
-    Vec3   p       = {{0, 0, 0}};
+    double p[3] = {0, 0, 0};
     // v_{n-1/2} = v_{n+1/2} - M^-1 (impulse - dt K u_n): the impulse of the
-    // source is sparse (applied below), that of body forces dense.
-    for (unsigned i = 0; i < u.locally_owned_size(); ++i)
+    // source is sparse (applied below), that of body forces dense. (Raw
+    // pointers and the sums in locals: a store through p[] could alias the
+    // vectors' data and reload it every entry; same sums, same order.)
+    const unsigned       n_own = u.locally_owned_size();
+    const double        *mi_   = inv_mass.begin(), *m_ = mass.begin(), *v_ = v.begin();
+    const double        *k_ = ku.begin(), *u_ = u.begin();
+    const unsigned char *c_ = component.data();
+    std::vector<std::pair<const double *, double>> forces; // (F, dt g(t_n))
+    for (const auto &[F, g] : body_forces)
+      forces.emplace_back(F.begin(), step_dt * g(info.time - step_dt));
+    for (unsigned i = 0; i < n_own; ++i)
       {
-        const double mi = inv_mass.local_element(i);
+        const double mi = mi_[i];
         if (mi == 0)
           continue; // constrained
-        const double m = mass.local_element(i), vi = v.local_element(i);
-        const double k = ku.local_element(i), ui = u.local_element(i);
+        const double m = m_[i], vi = v_[i];
+        const double k = k_[i], ui = u_[i];
         double       src = 0;
-        for (const auto &[F, g] : body_forces)
-          src += step_dt * g(info.time - step_dt) * F.local_element(i);
+        for (const auto &[F, gn] : forces)
+          src += gn * F[i];
         const double v_old = vi - mi * (src - step_dt * k);
         const double vn    = 0.5 * (vi + v_old);
         ke_half += 0.5 * m * vi * vi;
         ke_n += 0.5 * m * vn * vn;
         pe_disc += 0.5 * k * ui;
         pe_n += 0.5 * k * (ui - step_dt * vi);
-        p[component[i]] += m * vi;
+        p[c_[i]] += m * vi;
       }
     // Correct the kinetic energy at t_n for the sparse source impulse.
     for (unsigned k = 0; k < load.dofs.size() && I_n != 0; ++k)
@@ -669,6 +680,56 @@ namespace cocoa::wave
   }
   } // namespace
 
+  namespace
+  {
+  /// The dof updates per second of the operator's step alone (0: not timed):
+  /// the loop's rate over the kernel's share of its wall time.
+  double
+  kernel_rate(const RunSummary &summary)
+  {
+    return summary.kernel_time > 0 ?
+             summary.dof_updates_per_second * summary.wall_time / summary.kernel_time :
+             0.0;
+  }
+
+  JsonObject
+  loop_times_json(const RunSummary &summary)
+  {
+    JsonObject j, max;
+    for (unsigned i = 0; i < summary.loop_times.size(); ++i)
+      {
+        j.add(summary.loop_times[i].first, summary.loop_times[i].second);
+        if (i < summary.loop_times_max.size())
+          max.add(summary.loop_times[i].first, summary.loop_times_max[i]);
+      }
+    return JsonObject().add("rank_0", j).add("max_over_ranks", max);
+  }
+
+  /// "wave: loop wall time (rank 0): kernel ..., ...; beyond the kernel N %
+  /// of it", or nothing if the kernel was not timed.
+  std::string
+  loop_times_line(const RunSummary &summary)
+  {
+    if (summary.kernel_time <= 0)
+      return "";
+    std::ostringstream os;
+    os << std::setprecision(3) << "wave: loop wall time [s] (rank 0 / largest over ranks):";
+    const char *sep = " ";
+    for (unsigned i = 0; i < summary.loop_times.size(); ++i)
+      {
+        os << sep << summary.loop_times[i].first << " " << summary.loop_times[i].second;
+        if (i < summary.loop_times_max.size())
+          os << " / " << summary.loop_times_max[i];
+        sep = ", ";
+      }
+    os << "; the loop costs " << summary.wall_time / summary.kernel_time
+       << " x the kernel (" << 100 * (summary.wall_time / summary.kernel_time - 1)
+       << " % beyond it; kernel alone " << kernel_rate(summary) / 1e6
+       << " million dof-updates/s)\n";
+    return os.str();
+  }
+  } // namespace
+
   void
   WaveSolver::Impl::set_initial_fields()
   {
@@ -717,13 +778,15 @@ namespace cocoa::wave
       // I_n b . (v_{n-1/2} + v_{n+1/2}) / 2.
       double I_n = 0, bv_before = 0;
       if (w.projectile)
-        {
-          const auto   ub = w.patch_dots(w.u, w.v);
+        timed(parts, "source", [&] {
+          // (b . u_n, b . v_{n-1/2}): kept from the end of the last step, where
+          // one reduction gave both, or computed (the first step of a run)
+          const auto   ub = have_patch_dots ? patch_dots : w.patch_dots(w.u, w.v);
           const double F  = w.projectile->force(ub[0]);
           w.projectile->advance(F, dt);
           I_n       = dt * F;
           bv_before = ub[1];
-        }
+        });
       else if (w.time_function && t - 0.5 * dt < w.time_function->end_time())
         {
           I_n = w.s.source.momentum * (w.time_function->cumulative(t + 0.5 * dt) -
@@ -748,9 +811,19 @@ namespace cocoa::wave
             w.v.local_element(i) += gn * w.inv_mass.local_element(i) * F.local_element(i);
           w.body_work -= 0.5 * gn * (F * w.v);
         }
-      w.op->leapfrog_step(w.u, w.v, w.ku, w.inv_mass, dt);
-      if (I_n != 0)
-        w.source_work += I_n * 0.5 * (bv_before + w.patch_dots(w.v, w.v)[0]);
+      timed(parts, "kernel", [&] { w.op->leapfrog_step(w.u, w.v, w.ku, w.inv_mass, dt); });
+      have_patch_dots = false;
+      if (w.projectile)
+        timed(parts, "source", [&] {
+          patch_dots      = w.patch_dots(w.u, w.v); // (b . u_{n+1}, b . v_{n+1/2})
+          have_patch_dots = true;
+          if (I_n != 0)
+            w.source_work += I_n * 0.5 * (bv_before + patch_dots[1]);
+        });
+      else if (I_n != 0)
+        timed(parts, "source", [&] {
+          w.source_work += I_n * 0.5 * (bv_before + w.patch_dots(w.v, w.v)[0]);
+        });
       for (const auto &[F, g] : w.body_forces)
         w.body_work += 0.5 * dt * g(t) * (F * w.v);
 
@@ -761,7 +834,7 @@ namespace cocoa::wave
           StepInfo info;
           info.step = n + 1;
           info.time = t + dt;
-          w.energies(I_n, dt, w.body_work, info);
+          timed(parts, "energy sums", [&] { w.energies(I_n, dt, w.body_work, info); });
           st.info     = info;
           st.row_time = t + 0.5 * dt;
         }
@@ -773,10 +846,22 @@ namespace cocoa::wave
       return st;
     }
 
+    /// The wall time of the step's parts: "kernel" (the operator's leapfrog
+    /// step), "source" (the projectile or the load), "energy sums".
+    const LoopTimes &
+    times() const
+    {
+      return parts;
+    }
+
   private:
     Impl &    w;
     Schedule  energy;
     WaveState st;
+    LoopTimes parts;
+    /// The projectile's patch averages of u and v after the last step.
+    std::array<double, 2> patch_dots      = {{0, 0}};
+    bool                  have_patch_dots = false;
   };
 
   /// The implicit scheme: Newmark's average acceleration (NewmarkIntegrator),
@@ -930,35 +1015,41 @@ namespace cocoa::wave
         receivers->record(c.step, dt, *st.u, *st.v, *st.a);
         for (const VectorType *x : {st.u, st.v, st.a})
           x->zero_out_ghost_values();
-      });
+      }, "receivers");
     else if (receivers) // u at t_n before the step, v_{n+1/2} after it
       {
         loop.before_step(Schedule::when([=](unsigned long n) { return receivers->due(n, dt); }),
                          [=](const LoopClock &c, const WaveState &st) {
-                           st.u->update_ghost_values();
-                           st.v->update_ghost_values();
+                           // (both exchanges at once: one wait, not two)
+                           st.u->update_ghost_values_start(0);
+                           st.v->update_ghost_values_start(1);
+                           st.u->update_ghost_values_finish();
+                           st.v->update_ghost_values_finish();
                            receivers->before_step(c.step, dt, *st.u, *st.v);
                            st.u->zero_out_ghost_values();
                            st.v->zero_out_ghost_values();
-                         });
+                         },
+                         "receivers");
         loop.after_step(
           Schedule::when([=](unsigned long k) { return receivers->due(k - 1, dt); }),
           [=](const LoopClock &c, const WaveState &st) {
             st.v->update_ghost_values();
             receivers->after_step(c.step - 1, dt, *st.v);
             st.v->zero_out_ghost_values();
-          });
+          },
+          "receivers");
       }
     if (snapshots)
       loop.after_step(Schedule::interval(s.output.snapshot_interval, dt),
                       [=](const LoopClock &c, const WaveState &st) {
                         snapshots->write(c.time, *st.u, *st.v);
-                      });
+                      },
+                      "snapshots");
     loop.after_step(energy, [this, out, &energy_csv, energy_rows_due](const LoopClock &c,
                                                                        const WaveState &st) {
       if (st.has_info)
         record_energy(st, out && energy_rows_due.due(c.step) ? &energy_csv : nullptr);
-    });
+    }, "energy budget");
     if (!out)
       return;
     // Checkpoints after a whole step: at the interval and at a signal (every
@@ -974,7 +1065,9 @@ namespace cocoa::wave
                                   << " in " << w.wall_time() << " s" << std::endl;
                     });
     const unsigned long n_steps = loop.steps();
-    loop.interrupt([this] { return agreed_interrupt_signal(comm); },
+    // (one step late, so that no rank waits for the others at every step)
+    auto poll = std::make_shared<PipelinedSignalPoll>(comm);
+    loop.interrupt([poll] { return (*poll)(); },
                    [=](int signal, const LoopClock &c) {
                      std::ostringstream os;
                      os << "interrupted by signal " << signal
@@ -1085,6 +1178,11 @@ namespace cocoa::wave
     // (the steps of this run: a resumed run did fewer)
     summary.dof_updates_per_second =
       double(n_steps - start) * dof_handler.n_dofs() / std::max(summary.wall_time, 1e-30);
+    if (const auto *leapfrog = dynamic_cast<const Leapfrog *>(stepper.get()))
+      summary.loop_times = leapfrog->times().all();
+    for (const auto &part : loop.times().all())
+      summary.loop_times.push_back(part);
+    share_loop_times(summary);
     // Newmark: the momentum is the impulse applied (internal forces sum to zero).
     summary.impulse = newmark ? summary.last.momentum : impulse;
     if (projectile)
@@ -1102,6 +1200,30 @@ namespace cocoa::wave
     if (out)
       remove_checkpoint(out->directory(), comm);
     return summary;
+  }
+
+  void
+  WaveSolver::Impl::share_loop_times(RunSummary &summary) const
+  {
+    // Rank 0's parts, in its order, with each rank's time of the same part.
+    const auto names = Utilities::MPI::broadcast(comm, [&] {
+      std::vector<std::string> n;
+      for (const auto &p : summary.loop_times)
+        n.push_back(p.first);
+      return n;
+    }());
+    std::vector<double> mine(names.size(), 0.0);
+    for (unsigned i = 0; i < names.size(); ++i)
+      for (const auto &p : summary.loop_times)
+        if (p.first == names[i])
+          mine[i] = p.second;
+    summary.loop_times_max.assign(mine.size(), 0.0);
+    Utilities::MPI::max(ArrayView<const double>(mine), comm,
+                        ArrayView<double>(summary.loop_times_max));
+    summary.kernel_time    = 0;
+    for (unsigned i = 0; i < names.size(); ++i)
+      if (names[i] == "kernel")
+        summary.kernel_time = summary.loop_times_max[i];
   }
 
   std::vector<VectorType *>
@@ -1327,6 +1449,8 @@ namespace cocoa::wave
       .add("dof_updates_per_second", summary.dof_updates_per_second)
       .add("dof_updates_per_second_per_rank",
            summary.dof_updates_per_second / Utilities::MPI::n_mpi_processes(comm))
+      .add("loop_wall_time_s", loop_times_json(summary))
+      .add("kernel_dof_updates_per_second", kernel_rate(summary))
       .add("source_model", s.source.model)
       .add("source_time_function", time_function ? time_function->name()
                                    : projectile      ? std::string("projectile contact")
@@ -1404,6 +1528,7 @@ namespace cocoa::wave
       {
         std::cout << "wave: " << n_steps << " steps in " << summary.wall_time << " s, "
                   << summary.dof_updates_per_second / 1e6 << " million dof-updates/s\n"
+                  << loop_times_line(summary)
                   << "wave: energy budget at the end [J]: source work " << e.source_work
                   << " (" << (s.source.residual_energy > 0 ? e.source_work / s.source.residual_energy : 0.0)
                   << " x f_ke E), kinetic " << e.kinetic_half << ", stored " << e.stored

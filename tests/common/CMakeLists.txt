@@ -87,3 +87,10 @@ foreach(_exe cocoa cocoa-wave cocoa-dem)
     REGEX "this CPU lacks instructions this build of cocoa uses: avx2\\..*-DCOCOA_NATIVE=OFF"
     COMMAND env COCOA_CPU_CHECK_AS_IF_MISSING=avx2 ${CMAKE_BINARY_DIR}/bin/${_exe} --version)
 endforeach()
+
+# The signal poll every rank agrees on, blocking and pipelined (2 ranks).
+add_executable(test_interrupt test_interrupt.cc ${COCOA_TEST_TOOLS}/gtest_main_mpi.cc)
+target_link_libraries(test_interrupt cocoa_common GTest::gtest)
+cocoa_setup_target(test_interrupt)
+add_test(NAME unit.interrupt COMMAND ${COCOA_MPIEXEC} -np 2 $<TARGET_FILE:test_interrupt>)
+set_tests_properties(unit.interrupt PROPERTIES LABELS "quick;unit" ENVIRONMENT "${COCOA_TEST_ENV}")

@@ -6,9 +6,11 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 using cocoa::LoopClock;
@@ -269,4 +271,39 @@ TEST(TimeLoop, AFinishedStepperEndsTheRunWithoutACheckpointAfterIt)
   EXPECT_LT(b.s.x, 0);
   EXPECT_TRUE(written.empty());  // due at 16, but the run ended there
   EXPECT_EQ(progress_steps, 4u); // steps 4, 8, 12, 16
+}
+
+TEST(TimeLoop, WallTimeGoesToTheNamedPartsAndNotToTheBatchStepper)
+{
+  // An after-step observer that sleeps 10 ms at each of 5 steps: at least
+  // 50 ms under its name; a batch stepper's own time excludes it (the
+  // oscillator's 50 steps take microseconds); unnamed observers share a name.
+  const auto nap = [](const LoopClock &, const Oscillator &) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  };
+  for (const bool batch : {false, true})
+    {
+      TimeLoop<Oscillator> loop(50, 0.1);
+      loop.after_step(Schedule::every(10), nap, "napping");
+      loop.after_step(Schedule::every(25), nap);
+      loop.interrupt([] { return 0; }, [](int, const LoopClock &) {});
+      BatchOscillator   b;
+      OscillatorStepper a;
+      if (batch)
+        loop.run(b);
+      else
+        loop.run(a);
+      const cocoa::LoopTimes &t = loop.times();
+      EXPECT_GE(t.of("napping"), 0.05) << (batch ? "batch" : "step by step");
+      EXPECT_GE(t.of("observers"), 0.02);
+      EXPECT_GE(t.of("step"), 0.0);
+      EXPECT_LT(t.of("step"), 0.02); // not the observers' 70 ms
+      EXPECT_GE(t.of("signal poll"), 0.0);
+      EXPECT_EQ(t.of("checkpoint"), 0.0); // never ran
+      EXPECT_NEAR(t.besides_step(), t.of("napping") + t.of("observers") + t.of("signal poll"),
+                  1e-12);
+      // The parts in the order they first took time (a batch stepper's once
+      // its call returned).
+      EXPECT_EQ(batch ? t.all().back().first : t.all().front().first, "step");
+    }
 }

@@ -10,8 +10,8 @@ namespace cocoa::coupling
 {
   /// @p text (parameters as parameters_as_text() prints them, then "# input
   /// PATH HASH" lines) with every entry listed in @p dropped left out (the
-  /// thread count; what to do at a signal; when the wave checkpoints, which
-  /// leaves its results as they are) and, in every value and input
+  /// thread count; what to do at a signal; when the wave and the dispersion
+  /// checkpoint, which leaves their results as they are) and, in every value and input
   /// line, a path that starts with one of the folders of @p folders
   /// replaced by its placeholder ({"results/dimorphos", "<output>"}). Two runs of the same physics in
   /// other folders, on other node shapes, get the same identity, so that a
@@ -22,5 +22,7 @@ namespace cocoa::coupling
                const std::vector<std::string> &dropped = {"DEM/Threads",
                                                           "DEM/Checkpoint/At signal",
                                                           "Wave/Checkpoint/Interval",
-                                                          "Wave/Checkpoint/At signal"});
+                                                          "Wave/Checkpoint/At signal",
+                                                          "Dispersion/Checkpoint/Interval",
+                                                          "Dispersion/Checkpoint/At signal"});
 } // namespace cocoa::coupling

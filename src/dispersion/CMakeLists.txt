@@ -2,6 +2,7 @@
 # N-body integrator, forces, and the dispersion stage.
 add_library(cocoa_dispersion STATIC
   binary_ephemeris.cc
+  dispersion_outputs.cc
   dispersion_stage.cc
   early_phase.cc
   ejecta_population.cc
@@ -10,7 +11,11 @@ add_library(cocoa_dispersion STATIC
   grain_sizes.cc
   heliocentric_orbit.cc
   kepler_propagator.cc
+  late_checkpoint.cc
   late_phase.cc
+  late_run.cc
+  late_stepper.cc
+  late_tracks.cc
   parametric_ejecta.cc
   shadow.cc
   size_law.cc

@@ -1,7 +1,6 @@
 #include "dispersion/late_phase.h"
 
 #include "common/constants.h"
-#include "dispersion/radiation_pressure.h"
 
 #include <algorithm>
 #include <cmath>
@@ -270,90 +269,5 @@ namespace cocoa::dispersion
                     "Hill radii.");
     s.max_steps = p.get_integer(l + "Maximum steps per particle");
     return ph;
-  }
-
-  LatePhaseResult
-  LatePhase::run(const EjectaPopulation &pop, const BinaryEphemeris &eph, MPI_Comm comm,
-                 const std::function<void(std::size_t, std::size_t, double)> &progress) const
-  {
-    int rank = 0, size = 1;
-    MPI_Comm_rank(comm, &rank);
-    MPI_Comm_size(comm, &size);
-    const std::size_t n  = pop.size();
-    const auto &      ts = settings.output_times;
-    const std::size_t nt = ts.size();
-
-    LatePhaseResult res;
-    res.times = ts;
-    res.beta.resize(n);
-    for (std::size_t i = 0; i < n; ++i)
-      res.beta[i] = radiation_pressure_beta(settings.C_pr, settings.Q_pr,
-                                            pop.grain_density, pop.radius[i]);
-
-    std::vector<double> r(nt * n * 3, 0.0), v(nt * n * 3, 0.0), st(nt * n, 0.0);
-    std::vector<double> fate(n, 0.0), tend(n, 0.0), counts(3, 0.0);
-    const std::size_t mine = (n > std::size_t(rank)) ? (n - rank + size - 1) / size : 0;
-    std::size_t       done = 0;
-    for (std::size_t i = rank; i < n; i += size)
-      {
-        const double tl = pop.launch_time[i];
-        const State  d  = eph.dimorphos(tl);
-        const State  s0{d.r + eph.to_ecliptic * pop.position[i],
-                       d.v + eph.to_ecliptic * pop.velocity[i]};
-        const ParticleTrack tr = integrate_particle(eph, settings, res.beta[i], s0, tl);
-        for (std::size_t k = 0; k < nt; ++k)
-          {
-            st[k * n + i] = tr.status[k];
-            for (int c = 0; c < 3; ++c)
-              {
-                // NaN marks removed particles; the status says so, and a NaN
-                // would spoil the sum over ranks.
-                r[(k * n + i) * 3 + c] = std::isnan(tr.r[k][c]) ? 0.0 : tr.r[k][c];
-                v[(k * n + i) * 3 + c] = std::isnan(tr.v[k][c]) ? 0.0 : tr.v[k][c];
-              }
-          }
-        fate[i] = int(tr.fate);
-        tend[i] = tr.end_time;
-        counts[0] += tr.steps;
-        counts[1] += tr.rejected;
-        counts[2] += tr.forced;
-        ++done;
-        if (progress)
-          progress(done, mine, tr.end_time);
-      }
-    for (auto *a : {&r, &v, &st, &fate, &tend, &counts})
-      MPI_Allreduce(MPI_IN_PLACE, a->data(), int(a->size()), MPI_DOUBLE, MPI_SUM, comm);
-
-    res.r.assign(nt, std::vector<Vec3>(n));
-    res.v.assign(nt, std::vector<Vec3>(n));
-    res.status.assign(nt, std::vector<int>(n));
-    for (std::size_t k = 0; k < nt; ++k)
-      for (std::size_t i = 0; i < n; ++i)
-        {
-          const int  s       = int(st[k * n + i]);
-          const bool removed = s == int(LateStatus::hit_dimorphos) ||
-                               s == int(LateStatus::hit_didymos) ||
-                               s == int(LateStatus::stopped);
-          res.status[k][i]   = s;
-          for (int c = 0; c < 3; ++c)
-            {
-              res.r[k][i][c] = removed ? NAN : r[(k * n + i) * 3 + c];
-              res.v[k][i][c] = removed ? NAN : v[(k * n + i) * 3 + c];
-            }
-        }
-    res.fate.resize(n);
-    for (std::size_t i = 0; i < n; ++i)
-      res.fate[i] = int(fate[i]);
-    res.end_time       = tend;
-    res.total_steps    = (unsigned long)counts[0];
-    res.total_rejected = (unsigned long)counts[1];
-    res.total_forced   = (unsigned long)counts[2];
-    for (double t : ts)
-      {
-        res.barycentre.push_back(eph.barycentre(t));
-        res.x_dimorphos.push_back(eph.dimorphos(t).r);
-        res.x_didymos.push_back(eph.didymos(t).r);
-      }
-    return res;
   }
 } // namespace cocoa::dispersion

@@ -13,9 +13,6 @@
 #include "dispersion/force_model.h"
 #include "dispersion/gauss_radau.h"
 
-#include <mpi.h>
-
-#include <functional>
 #include <vector>
 
 namespace cocoa::dispersion
@@ -81,15 +78,6 @@ namespace cocoa::dispersion
     declare(ParameterHandler &prm);
     static LatePhase
     from_parameters(const Parameters &p);
-
-    /// Particles split cyclically over @p comm; the result is complete on
-    /// every rank and the same for any split. @p progress (may be empty) is
-    /// called on each rank after each of its particles with the number done,
-    /// the rank's share and the time at which that particle ended [s].
-    LatePhaseResult
-    run(const EjectaPopulation &pop, const BinaryEphemeris &eph, MPI_Comm comm,
-        const std::function<void(std::size_t done, std::size_t mine, double t_end)>
-          &progress) const;
 
     bool              enabled = true;
     LatePhaseSettings settings;

@@ -67,3 +67,21 @@ TEST(RunIdentity, WaveCheckpointsDoNotCount)
   EXPECT_EQ(wave("0", "true", 3), wave("0.5", "false", 3));
   EXPECT_NE(wave("0", "true", 3), wave("0", "true", 4)); // the end time is physics
 }
+
+TEST(RunIdentity, DispersionCheckpointsDoNotCount)
+{
+  // When the dispersion checkpoints leaves its results bit for bit as they
+  // are (dispersion.checkpoint), so a resubmission with another interval
+  // reuses them (and its checkpoint); Resume and the physics count.
+  auto dispersion = [](const std::string &interval, const std::string &at_signal,
+                       const std::string &tolerance) {
+    return identity("subsection Dispersion\n  subsection Checkpoint\n    set At signal = " +
+                      at_signal + "\n    set Interval = " + interval +
+                      "\n  end\n  subsection Late phase\n    set Tolerance = " + tolerance +
+                      "\n  end\nend\n",
+                    "r");
+  };
+  EXPECT_EQ(dispersion("0", "true", "1e-9"), dispersion("30", "false", "1e-9"));
+  EXPECT_EQ(dispersion("0", "true", "1e-9").find("Interval"), std::string::npos);
+  EXPECT_NE(dispersion("0", "true", "1e-9"), dispersion("0", "true", "1e-10"));
+}

@@ -15,6 +15,13 @@ cocoa_prm_test(NAME dispersion.small EXE cocoa-dispersion PRM ${_prm}/small.prm
 set_tests_properties(dispersion.small PROPERTIES FIXTURES_SETUP dispersion_small)
 cocoa_script_test(NAME dispersion.same_for_any_split NP 2
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/same_for_any_split.sh)
+# Its checkpoint: SIGTERM at a checkpoint (1 rank) and kill -9 after one (2
+# ranks), resumed on the other number of ranks: bit for bit the
+# uninterrupted run's results; a damaged checkpoint stops the rerun naming
+# it, another run's is not used (doc/cluster.md; about 15 s).
+cocoa_script_test(NAME dispersion.checkpoint NP 2
+  COMMAND ${COCOA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_checkpoint.py)
+set_tests_properties(dispersion.checkpoint PROPERTIES TIMEOUT 300)
 
 # Bad input stops the run before any work, naming the entry.
 set(_exe ${CMAKE_BINARY_DIR}/bin/cocoa-dispersion)

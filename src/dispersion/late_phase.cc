@@ -24,6 +24,115 @@ namespace cocoa::dispersion
     {
       return {NAN, NAN, NAN};
     }
+
+    /// Removed at @p when for @p why (a collision, the step limit): the
+    /// output times from @p k on get that status and NaN states.
+    void
+    finish_removed(ParticleTrack &tr, std::size_t &k, LateStatus why, double when)
+    {
+      tr.fate     = why;
+      tr.end_time = when;
+      for (; k < tr.status.size(); ++k)
+        {
+          tr.status[k] = int(why);
+          tr.r[k]      = nan3();
+          tr.v[k]      = nan3();
+        }
+    }
+
+    /// One attempted step; an integrator failure is rethrown with the
+    /// particle's state.
+    bool
+    attempt_step(Integrator &integ, const ForceModel &force, double &t, Vec3 &x, Vec3 &v,
+                 double &dt, RadauStep<Environment> &rec, double t_launch, double beta)
+    {
+      try
+        {
+          return integ.step(force, t, x, v, dt, rec);
+        }
+      catch (const std::runtime_error &e)
+        {
+          char buf[400];
+          std::snprintf(buf, sizeof buf,
+                        "%s at t = %.9g s (launched at %.6g s), x = (%.6g, %.6g, "
+                        "%.6g) m, v = (%.6g, %.6g, %.6g) m/s, beta = %.3g, dt = %.3g s",
+                        e.what(), t, t_launch, x.x, x.y, x.z, v.x, v.y, v.z, beta, dt);
+          throw std::runtime_error(buf);
+        }
+    }
+
+    /// The body the step @p rec (ending at @p t, @p x) entered: 1
+    /// Dimorphos, 2 Didymos, 0 none. The first node (or the end) inside a
+    /// body, then the time of contact @p t_hit by bisection on the dense
+    /// output.
+    int
+    contact(const ForceModel &force, const BinaryEphemeris &eph,
+            const RadauStep<Environment> &rec, double t, const Vec3 &x, double &t_hit)
+    {
+      int    hit    = 0;
+      double tau_in = 1, tau_out = 0;
+      for (int n = 1; n < 8 && !hit; ++n)
+        {
+          hit = force.inside_body(rec.node_env[n], rec.node_x[n]);
+          if (hit)
+            tau_in = RadauTables::get().h[n];
+          else
+            tau_out = RadauTables::get().h[n];
+        }
+      if (!hit)
+        {
+          hit    = force.inside_body(force.environment(t), x);
+          tau_in = 1;
+        }
+      t_hit = t;
+      if (hit)
+        {
+          auto gap = [&](double tau) {
+            const double tt = rec.t0 + tau * rec.dt;
+            const Vec3   c  = hit == 1 ? eph.dimorphos(tt).r : eph.didymos(tt).r;
+            const double Rb = hit == 1 ? eph.R_dimorphos : eph.R_didymos;
+            return norm(rec.position(tau) - c) - Rb;
+          };
+          for (int it = 0; it < 60 && tau_in - tau_out > 1e-14; ++it)
+            {
+              const double mid = 0.5 * (tau_in + tau_out);
+              (gap(mid) < 0 ? tau_in : tau_out) = mid;
+            }
+          t_hit = rec.t0 + tau_in * rec.dt;
+        }
+      return hit;
+    }
+
+    /// Far outside the Hill sphere (at @p t, @p x, @p v): heliocentric
+    /// Kepler motion with the reduced solar gravity to the output times
+    /// from @p k on. False (nothing done) while the particle is inside the
+    /// switch distance.
+    bool
+    switch_to_heliocentric(const BinaryEphemeris &eph, const LatePhaseSettings &set,
+                           const ForceModel &force, double beta, double t, const Vec3 &x,
+                           const Vec3 &v, std::size_t &k, ParticleTrack &tr)
+    {
+      const double GM_sys = eph.GM_didymos + eph.GM_dimorphos;
+      const auto & times  = set.output_times;
+      const State  B      = eph.barycentre(t);
+      const double rH     = binary_hill_radius(norm(B.r), GM_sys, force.GM_sun);
+      if (!(norm(x) > set.switch_hill_radii * rH))
+        return false;
+      const double beta_eff = set.forces.radiation_pressure ? beta : 0.0;
+      const double mu       = force.GM_sun * (1 - beta_eff);
+      const State  h0{B.r + x, B.v + v};
+      tr.fate     = LateStatus::heliocentric;
+      tr.end_time = t;
+      for (; k < times.size(); ++k)
+        {
+          const State h  = kepler_propagate(mu, h0, times[k] - t);
+          const State Bk = eph.barycentre(times[k]);
+          tr.status[k]   = int(LateStatus::heliocentric);
+          tr.r[k]        = h.r - Bk.r;
+          tr.v[k]        = h.v - Bk.v;
+        }
+      return true;
+    }
   } // namespace
 
   ParticleTrack
@@ -40,7 +149,6 @@ namespace cocoa::dispersion
     tr.r.assign(nt, s0.r);
     tr.v.assign(nt, s0.v);
     const ForceModel force(eph, set.forces, beta);
-    const double     GM_sys = eph.GM_didymos + eph.GM_dimorphos;
     const bool       may_switch =
       set.forces.solar_gravity && std::isfinite(set.switch_hill_radii);
 
@@ -61,17 +169,6 @@ namespace cocoa::dispersion
       0.01 * std::sqrt(std::pow(std::fmax(norm(rd), eph.R_dimorphos), 3) / eph.GM_dimorphos);
     double dt = std::fmin(dt0, std::fmax(t_end - t, 1.0));
 
-    auto finish_removed = [&](LateStatus why, double when) {
-      tr.fate     = why;
-      tr.end_time = when;
-      for (; k < nt; ++k)
-        {
-          tr.status[k] = int(why);
-          tr.r[k]      = nan3();
-          tr.v[k]      = nan3();
-        }
-    };
-
     while (k < nt)
       {
         if (times[k] == t)
@@ -84,65 +181,20 @@ namespace cocoa::dispersion
           }
         if (tr.steps >= set.max_steps)
           {
-            finish_removed(LateStatus::stopped, t);
+            finish_removed(tr, k, LateStatus::stopped, t);
             return tr;
           }
         // Do not step far past the last output time.
         dt = std::fmin(dt, std::fmax(t_end - t, set.radau.min_step));
-        bool accepted = false;
-        try
-          {
-            accepted = integ.step(force, t, x, v, dt, rec);
-          }
-        catch (const std::runtime_error &e)
-          {
-            char buf[400];
-            std::snprintf(buf, sizeof buf,
-                          "%s at t = %.9g s (launched at %.6g s), x = (%.6g, %.6g, "
-                          "%.6g) m, v = (%.6g, %.6g, %.6g) m/s, beta = %.3g, dt = %.3g s",
-                          e.what(), t, t_launch, x.x, x.y, x.z, v.x, v.y, v.z, beta, dt);
-            throw std::runtime_error(buf);
-          }
-        if (!accepted)
+        if (!attempt_step(integ, force, t, x, v, dt, rec, t_launch, beta))
           {
             ++tr.rejected;
             continue;
           }
         ++tr.steps;
         tr.forced = integ.forced_steps;
-        // Collisions: the first node (or the end) inside a body, then the
-        // time of contact by bisection on the dense output.
-        int    hit    = 0;
-        double tau_in = 1, tau_out = 0;
-        for (int n = 1; n < 8 && !hit; ++n)
-          {
-            hit = force.inside_body(rec.node_env[n], rec.node_x[n]);
-            if (hit)
-              tau_in = RadauTables::get().h[n];
-            else
-              tau_out = RadauTables::get().h[n];
-          }
-        if (!hit)
-          {
-            hit    = force.inside_body(force.environment(t), x);
-            tau_in = 1;
-          }
-        double t_hit = t;
-        if (hit)
-          {
-            auto gap = [&](double tau) {
-              const double tt = rec.t0 + tau * rec.dt;
-              const Vec3   c  = hit == 1 ? eph.dimorphos(tt).r : eph.didymos(tt).r;
-              const double Rb = hit == 1 ? eph.R_dimorphos : eph.R_didymos;
-              return norm(rec.position(tau) - c) - Rb;
-            };
-            for (int it = 0; it < 60 && tau_in - tau_out > 1e-14; ++it)
-              {
-                const double mid = 0.5 * (tau_in + tau_out);
-                (gap(mid) < 0 ? tau_in : tau_out) = mid;
-              }
-            t_hit = rec.t0 + tau_in * rec.dt;
-          }
+        double    t_hit = t;
+        const int hit   = contact(force, eph, rec, t, x, t_hit);
         // Outputs inside the step (before a collision) by dense output.
         const double t_stop = hit ? t_hit : t;
         while (k < nt && times[k] <= t_stop)
@@ -155,34 +207,13 @@ namespace cocoa::dispersion
           }
         if (hit)
           {
-            finish_removed(hit == 1 ? LateStatus::hit_dimorphos : LateStatus::hit_didymos,
+            finish_removed(tr, k, hit == 1 ? LateStatus::hit_dimorphos : LateStatus::hit_didymos,
                            t_hit);
             return tr;
           }
-        // Far outside the Hill sphere: heliocentric Kepler motion.
-        if (may_switch && k < nt)
-          {
-            const State  B = eph.barycentre(t);
-            const double rH =
-              binary_hill_radius(norm(B.r), GM_sys, force.GM_sun);
-            if (norm(x) > set.switch_hill_radii * rH)
-              {
-                const double beta_eff = set.forces.radiation_pressure ? beta : 0.0;
-                const double mu       = force.GM_sun * (1 - beta_eff);
-                const State  h0{B.r + x, B.v + v};
-                tr.fate     = LateStatus::heliocentric;
-                tr.end_time = t;
-                for (; k < nt; ++k)
-                  {
-                    const State h  = kepler_propagate(mu, h0, times[k] - t);
-                    const State Bk = eph.barycentre(times[k]);
-                    tr.status[k]   = int(LateStatus::heliocentric);
-                    tr.r[k]        = h.r - Bk.r;
-                    tr.v[k]        = h.v - Bk.v;
-                  }
-                return tr;
-              }
-          }
+        if (may_switch && k < nt &&
+            switch_to_heliocentric(eph, set, force, beta, t, x, v, k, tr))
+          return tr;
       }
     tr.fate     = LateStatus::near_binary;
     tr.end_time = t;

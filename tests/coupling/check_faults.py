@@ -13,14 +13,17 @@ the tiny pipeline's complete run (the coupling.pipeline fixture):
    second, then the same command: its surface_history.h5, cross_section.h5
    and CSV files equal an uninterrupted wave's bit for bit; and kill -9 at a
    random moment (seeds 1..K) inside a dispersion stage made to last seconds
-   (40,000 macro-particles instead of 200), then the same command: the stage
-   was running at the kill (its manifest says so), the rerun runs it again,
-   removes the temporaries a killed process left (one is planted), and
-   states.h5, heights.csv, lightcurve.csv and summary.json equal those of
-   the uninterrupted run bit for bit; SIGTERM to every rank in the middle of
-   that stage: exit code 143, the message and interrupted.json name the
-   dispersion stage, no states.h5 (no partial result) and no temporary, its
-   manifest running; the same command then equals the uninterrupted run;
+   (40,000 macro-particles instead of 200) with a checkpoint every 0.5 s of
+   wall time, then the same command: the stage was running at the kill (its
+   manifest says so), the rerun runs it again, from its checkpoint if one
+   was written (at least one seed must resume from one), removes the
+   temporaries a killed process left (one is planted), and states.h5,
+   heights.csv, lightcurve.csv and summary.json equal those of the
+   uninterrupted run bit for bit; SIGTERM to every rank in the middle of
+   that stage: exit code 143, the message names the checkpoint written at
+   the signal, interrupted.json names the dispersion stage, no states.h5 (no
+   partial result) and no temporary, its manifest running; the same command
+   then resumes from that checkpoint and equals the uninterrupted run;
 2. every exchange file a stage recorded, truncated at a random offset and
    with 200 bytes flipped at a random offset: the stage that reads it stops
    with exit code 2 and a message naming the file (never a crash: no exit
@@ -160,8 +163,12 @@ if "wave" in PARTS:
 # ejecta, dispersion, photometry and report stages run again. The kill comes
 # at a random fraction (0.05-0.95) of the uninterrupted stage's wall time
 # after the pipeline says it starts; the manifest then says whether the kill
-# came while the stage ran.
-DISPERSION = ["--set", "Coupling/Ejecta/Number of macro-particles=40000"]
+# came while the stage ran. A checkpoint every 0.5 s of wall time (not part
+# of the stage's identity: the fixture's dispersion is not up to date only
+# because of the macro-particles).
+DISPERSION = ["--set", "Coupling/Ejecta/Number of macro-particles=40000",
+              "--set", "Dispersion/Checkpoint/Interval=0.5"]
+RESUMED = re.compile(r"dispersion: resuming the late phase from \S+: (\d+) of (\d+) particles done")
 DISPERSION_FILES = dict(h5=["ejecta/ejecta.h5", "dispersion/states.h5"],
                         text=["dispersion/heights.csv", "photometry/lightcurve.csv"])
 
@@ -203,6 +210,29 @@ def dead_pid():
     return None
 
 
+def kill_all(p):
+    """kill -9 of mpirun @p p and of its ranks: mpirun puts each rank in a
+    process group of its own, so that killing mpirun's group alone leaves
+    them running until they next write to their output."""
+    ranks = h.ranks(p)
+    for r in ranks:
+        try:
+            os.kill(r, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+    os.killpg(p.pid, signal.SIGKILL)
+    p.wait()
+    for r in ranks:  # dead before the rerun starts
+        while True:
+            try:
+                with open(f"/proc/{r}/status") as f:
+                    if "zombie" in f.read():
+                        break
+            except FileNotFoundError:
+                break
+            time.sleep(0.01)
+
+
 def stage_seconds(out, stage):
     with open(os.path.join(out, "pipeline_timing.csv")) as f:
         return {r.split(",")[0]: float(r.split(",")[1]) for r in f.read().split()[1:]}[stage]
@@ -217,14 +247,14 @@ if "dispersion" in PARTS:
     with open(os.path.join(disp_ref, "dispersion", "dispersion_summary.json")) as f:
         n = json.load(f)["n_particles"]
     print(f"     uninterrupted dispersion: {n:.0f} macro-particles in {stage_length:.1f} s")
+    n_resumed = 0
     for seed in range(1, DISPERSION_SEEDS + 1):
         out = copy("dispersion_kill")
         frac = random.Random(200 + seed).uniform(0.05, 0.95)
         p, path = started(out, "killed")
         ok = when_dispersion_starts(p, path)
         time.sleep(frac * stage_length)
-        os.killpg(p.pid, signal.SIGKILL)
-        p.wait()
+        kill_all(p)
         manifest = os.path.join(out, "dispersion", "dispersion.run.json")
         running = ok and os.path.exists(manifest) and h.status(manifest) == "running"
         written = [f for f in ("states.h5", "dispersion_summary.json")
@@ -246,17 +276,26 @@ if "dispersion" in PARTS:
         if os.path.exists(other):
             os.remove(other)
         bad = h.differences(out, disp_ref, **DISPERSION_FILES) if rc == 0 else ["(the rerun failed)"]
+        resumed = RESUMED.search(log)
+        n_resumed += bool(resumed)
         what = (f"dispersion seed {seed}: kill -9 at {frac:.2f} of the stage "
                 f"({frac * stage_length:.1f} s in; already written: {written or 'nothing'}; "
-                f"temporaries left: {len(left)})")
+                f"temporaries left: {len(left)}; "
+                + (f"resumed from {resumed.group(1)} of {resumed.group(2)} particles)" if resumed
+                   else "started again: no checkpoint yet)"))
         expect(f"{what}: the stage was running at the kill", running)
         expect(f"{what}: the rerun equals the uninterrupted run", not bad,
                ", ".join(bad) + "\n" + log)
         expect(f"{what}: no temporary left after the rerun (the planted one removed)",
                h.temporaries(out) == [], str(h.temporaries(out)))
+        expect(f"{what}: no checkpoint left after the rerun",
+               not os.path.exists(os.path.join(out, "dispersion", "dispersion_checkpoint.h5")))
+    # Kills before the first checkpoint test no resume: at least one must.
+    expect(f"dispersion: {n_resumed} of {DISPERSION_SEEDS} kills resumed from a checkpoint "
+           "(at least 1)", n_resumed >= 1)
 
-    # SIGTERM to every rank in the middle of the stage: no checkpoint, the
-    # process ends at once, nothing under a result's name.
+    # SIGTERM to every rank in the middle of the stage: a checkpoint at the
+    # signal, then the stage stops; nothing under a result's name.
     out = copy("dispersion_sigterm")
     p, path = started(out, "sigterm")
     ok = when_dispersion_starts(p, path)
@@ -269,8 +308,13 @@ if "dispersion" in PARTS:
     rec = os.path.join(out, "interrupted.json")
     record = json.load(open(rec)) if os.path.exists(rec) else {}
     expect("SIGTERM in the dispersion stage: exit code 143", ok and rc == 143, log)
-    expect("SIGTERM in the dispersion stage: the message names the stage",
-           "cocoa: interrupted by signal 15: the stage dispersion ended at once" in log, log)
+    stop = re.search(r"cocoa: interrupted: interrupted by signal 15 \(SIGTERM\): the dispersion "
+                     r"stage stopped in its late phase after (\d+) of (\d+) particles; checkpoint "
+                     r"written to (\S+): rerun the same command", log)
+    checkpoint = os.path.join(out, "dispersion", "dispersion_checkpoint.h5")
+    expect("SIGTERM in the dispersion stage: the message names the stage, the particles done and "
+           "the checkpoint written at the signal",
+           stop is not None and stop.group(3) == checkpoint and os.path.exists(checkpoint), log)
     expect("SIGTERM in the dispersion stage: interrupted.json names the stage and the signal",
            record.get("stage") == "dispersion" and record.get("signal") == 15, str(record))
     left = sorted(os.listdir(os.path.join(out, "dispersion")))
@@ -283,11 +327,15 @@ if "dispersion" in PARTS:
     rc, log = run_fixture(out, *DISPERSION)
     expect("SIGTERM in the dispersion stage: the same command completes and says the last "
            "run was interrupted", rc == 0 and "cocoa: the last run was interrupted" in log, log)
+    resumed = RESUMED.search(log)
+    expect("SIGTERM in the dispersion stage: the rerun resumes from the checkpoint of the signal "
+           f"({resumed.group(1) if resumed else None} of {n:.0f} particles)",
+           resumed is not None and stop is not None and resumed.groups() == stop.groups()[:2], log)
     bad = h.differences(out, disp_ref, **DISPERSION_FILES) if rc == 0 else ["(the rerun failed)"]
     expect("SIGTERM in the dispersion stage: the rerun equals the uninterrupted run", not bad,
            ", ".join(bad))
-    expect("SIGTERM in the dispersion stage: interrupted.json removed once complete",
-           not os.path.exists(rec))
+    expect("SIGTERM in the dispersion stage: interrupted.json and the checkpoint removed once "
+           "complete", not os.path.exists(rec) and not os.path.exists(checkpoint))
 
 # 2. Truncated and flipped exchange files: the stage reading each stops.
 if "damage" in PARTS:

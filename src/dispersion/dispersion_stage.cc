@@ -1,7 +1,6 @@
 #include "dispersion/dispersion_stage.h"
 
 #include "common/constants.h"
-#include "common/csv.h"
 #include "common/error.h"
 #include "common/hdf5_file.h"
 #include "common/json.h"
@@ -330,9 +329,11 @@ namespace cocoa::dispersion
     s.purpose     = "where the lofted dust goes: exact Kepler motion about "
                     "Dimorphos in the first minutes, then the binary, the Sun "
                     "and radiation pressure for weeks";
-    s.parallelism = "MPI over particles (cyclic split); each particle is "
+    s.parallelism = "MPI over particles (cyclic split; after a resume, of the "
+                    "particles its checkpoint does not hold); each particle is "
                     "integrated alone, so results are identical for any "
-                    "number of ranks. One thread per rank.";
+                    "number of ranks and with or without a resume. One thread "
+                    "per rank.";
     s.declare     = declare_parameters;
     s.check       = [](const Parameters &p, const System &sys) {
       parse(p, sys);

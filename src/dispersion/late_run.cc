@@ -8,6 +8,8 @@
 #include "dispersion/late_tracks.h"
 #include "dispersion/radiation_pressure.h"
 
+#include <deal.II/base/mpi.h>
+
 #include <algorithm>
 #include <chrono>
 #include <iostream>
@@ -17,21 +19,8 @@ namespace cocoa::dispersion
 {
   namespace
   {
-    int
-    rank_of(MPI_Comm comm)
-    {
-      int r = 0;
-      MPI_Comm_rank(comm, &r);
-      return r;
-    }
-
-    int
-    size_of(MPI_Comm comm)
-    {
-      int s = 1;
-      MPI_Comm_size(comm, &s);
-      return s;
-    }
+    using dealii::Utilities::MPI::n_mpi_processes;
+    using dealii::Utilities::MPI::this_mpi_process;
 
     /// Rank 0's message (empty: none), thrown on every rank as @p E.
     template <class E>
@@ -59,7 +48,7 @@ namespace cocoa::dispersion
       DoneTracks  done;
       std::string error, why;
       bool        found = false;
-      if (rank_of(comm) == 0)
+      if (this_mpi_process(comm) == 0)
         try
           {
             found = read_checkpoint(c.checkpoint, c.run_hash, n, nt, done, why);
@@ -98,8 +87,8 @@ namespace cocoa::dispersion
           ++j;
         else
           left.push_back(i);
-      const std::size_t size = size_of(comm);
-      for (std::size_t k = rank_of(comm); k < left.size(); k += size)
+      const std::size_t size = n_mpi_processes(comm);
+      for (std::size_t k = this_mpi_process(comm); k < left.size(); k += size)
         mine.push_back(left[k]);
       return mine;
     }
@@ -112,7 +101,7 @@ namespace cocoa::dispersion
       const auto       start = std::chrono::steady_clock::now();
       const DoneTracks done  = tracks.done_on_root(comm);
       std::string      error;
-      if (rank_of(comm) == 0)
+      if (this_mpi_process(comm) == 0)
         try
           {
             write_checkpoint(c.checkpoint, c.run_hash, done);
@@ -140,7 +129,7 @@ namespace cocoa::dispersion
           tracks.record(i, track);
       });
       const std::string extra =
-        "(of " + std::to_string(n) + " on " + std::to_string(size_of(comm)) + " rank(s))";
+        "(of " + std::to_string(n) + " on " + std::to_string(n_mpi_processes(comm)) + " rank(s))";
       loop.after_step(Schedule::every(1),
                       [&progress, extra](const LoopClock &, const LateBatch &b) {
                         // t: where rank 0's last particle ended (collision, switch or the
@@ -183,7 +172,7 @@ namespace cocoa::dispersion
     LateTracks                     tracks(n, nt);
     const std::vector<double>      done  = resume(c, n, nt, tracks, comm);
     const std::vector<std::size_t> queue = queue_of(n, done, comm);
-    const std::size_t              size  = size_of(comm);
+    const std::size_t              size  = n_mpi_processes(comm);
     const std::size_t              left  = n - done.size();
     // A batch: a second of wall time, or the checkpoint interval if shorter.
     const double step_wall = c.settings.interval > 0 ? std::min(1.0, c.settings.interval) : 1.0;

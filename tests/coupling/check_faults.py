@@ -49,6 +49,9 @@ import time
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import pipeline_harness as h  # noqa: E402
 
+sys.path.insert(0, os.path.join(h.SRC, "tests", "tools"))
+from mpi_kill import kill_all  # noqa: E402
+
 SEEDS = int(os.environ.get("COCOA_FAULT_SEEDS", "10"))
 WAVE_SEEDS = int(os.environ.get("COCOA_FAULT_WAVE_SEEDS", "5"))
 DISPERSION_SEEDS = int(os.environ.get("COCOA_FAULT_DISPERSION_SEEDS", "5"))
@@ -208,29 +211,6 @@ def dead_pid():
             pass
         pid -= 1
     return None
-
-
-def kill_all(p):
-    """kill -9 of mpirun @p p and of its ranks: mpirun puts each rank in a
-    process group of its own, so that killing mpirun's group alone leaves
-    them running until they next write to their output."""
-    ranks = h.ranks(p)
-    for r in ranks:
-        try:
-            os.kill(r, signal.SIGKILL)
-        except ProcessLookupError:
-            pass
-    os.killpg(p.pid, signal.SIGKILL)
-    p.wait()
-    for r in ranks:  # dead before the rerun starts
-        while True:
-            try:
-                with open(f"/proc/{r}/status") as f:
-                    if "zombie" in f.read():
-                        break
-            except FileNotFoundError:
-                break
-            time.sleep(0.01)
 
 
 def stage_seconds(out, stage):

@@ -39,6 +39,9 @@ MPI = os.environ.get("COCOA_MPIEXEC") or "mpirun"
 sys.path.insert(0, os.path.join(SRC, "tools"))
 from cocoapy import h5_bytes  # noqa: E402
 
+sys.path.insert(0, os.path.join(SRC, "tests", "tools"))
+from mpi_kill import kill_all  # noqa: E402
+
 PRM = os.path.join(SRC, "tests/dispersion/prm/small.prm")
 ROOT = os.path.abspath("output/checkpoint")
 ARGS = ["--set", "Dispersion/Ejecta/Number of particles=3000"]
@@ -70,30 +73,6 @@ def started(out, ranks, log):
     f = open(log, "w")
     return subprocess.Popen(command(out, ranks, *CHECKPOINT), stdout=f, stderr=subprocess.STDOUT,
                             start_new_session=True)
-
-
-def kill_all(p):
-    """kill -9 of mpirun @p p and of its ranks (mpirun puts each rank in a
-    process group of its own: killing mpirun's group leaves them running
-    until they next write to their output)."""
-    ranks = subprocess.run(["pgrep", "-P", str(p.pid)], stdout=subprocess.PIPE,
-                           text=True).stdout.split()
-    for r in ranks:
-        try:
-            os.kill(int(r), signal.SIGKILL)
-        except ProcessLookupError:
-            pass
-    os.killpg(p.pid, signal.SIGKILL)
-    p.wait()
-    for r in ranks:  # dead before the rerun starts
-        while True:
-            try:
-                with open(f"/proc/{r}/status") as f:
-                    if "zombie" in f.read():
-                        break
-            except FileNotFoundError:
-                break
-            time.sleep(0.01)
 
 
 def checkpoints_seen(p, log, n, timeout=120):

@@ -124,18 +124,23 @@ namespace cocoa::dispersion
     observe(TimeLoop<LateBatch> &loop, const LateStepper &stepper, LateTracks &tracks,
             Progress &progress, const LateRunControl &c, std::size_t n, MPI_Comm comm)
     {
-      loop.after_step(Schedule::every(1), [&tracks](const LoopClock &, const LateBatch &b) {
-        for (const auto &[i, track] : b.tracks)
-          tracks.record(i, track);
-      });
+      loop.after_step(
+        Schedule::every(1),
+        [&tracks](const LoopClock &, const LateBatch &b) {
+          for (const auto &[i, track] : b.tracks)
+            tracks.record(i, track);
+        },
+        "track recorder");
       const std::string extra =
         "(of " + std::to_string(n) + " on " + std::to_string(n_mpi_processes(comm)) + " rank(s))";
-      loop.after_step(Schedule::every(1),
-                      [&progress, extra](const LoopClock &, const LateBatch &b) {
-                        // t: where rank 0's last particle ended (collision, switch or the
-                        // last output time).
-                        progress.update(b.done, b.t_last, extra);
-                      });
+      loop.after_step(
+        Schedule::every(1),
+        [&progress, extra](const LoopClock &, const LateBatch &b) {
+          // t: where rank 0's last particle ended (collision, switch or the
+          // last output time).
+          progress.update(b.done, b.t_last, extra);
+        },
+        "progress");
       if (c.checkpoint.empty())
         return;
       const double interval = c.settings.interval;

@@ -13,11 +13,12 @@
 //
 // Order within step n -> n+1: the before-step observers due at n (in the
 // order they were added), Stepper::advance, the after-step observers due at
-// n+1, the progress line, then (unless n+1 is the last step or the stepper
-// finished) the signal poll, the checkpoint (due at n+1 or at a signal,
-// then Stepper::checkpointed) and the stop handler (at a signal). A
-// BatchStepper (the DEM's, one parallel region for many steps) takes the
-// steps itself and hands back after each for the same after-step work.
+// n+1, Stepper::observed, the progress line, then (unless n+1 is the last
+// step or the stepper finished) the signal poll, the checkpoint (due at n+1
+// or at a signal, then Stepper::checkpointed) and the stop handler (at a
+// signal). A BatchStepper (the DEM's, one parallel region for many steps)
+// takes the steps itself and hands back after each for the same after-step
+// work.
 #pragma once
 
 #include "common/progress.h"
@@ -124,6 +125,15 @@ namespace cocoa
     {
       return false;
     }
+
+    /// Called after the after-step observers of every step, before the
+    /// progress line, the signal poll and the checkpoint: the end of a step
+    /// that the observers do not see but a checkpoint holds (the DEM
+    /// aggregate's closing gravity kick at the end of a gravity interval,
+    /// after its recorders sampled the contact step).
+    virtual void
+    observed(const LoopClock &)
+    {}
 
     /// Called after a checkpoint of the current step was written: a stepper
     /// whose continued run must equal a resumed one resets here what a
@@ -372,8 +382,9 @@ namespace cocoa
     }
 
     /// What follows a step, with the clock after it: the after-step
-    /// observers, the progress line; unless the stepper finished or this
-    /// was the last step, the signal poll, the checkpoints and the stop.
+    /// observers, Stepper::observed, the progress line; unless the stepper
+    /// finished or this was the last step, the signal poll, the checkpoints
+    /// and the stop.
     /// Returns false when the run ends here.
     bool
     step_done(const LoopClock &next, Stepper<State> &stepper)
@@ -381,6 +392,7 @@ namespace cocoa
       for (const auto &o : after)
         if (o.when.due(next.step))
           timed(o.name, [&] { o.observe(next, stepper.state()); });
+      stepper.observed(next); // (the stepper's work: counted as "step")
       if (progress_line && progress_when.due(next.step))
         timed("progress", [&] {
           progress_line->update(next.step, next.time,

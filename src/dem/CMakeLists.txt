@@ -4,7 +4,9 @@ add_library(cocoa_dem STATIC
   aggregate_checkpoint.cc
   aggregate_config.cc
   aggregate_packing.cc
+  aggregate_recorders.cc
   aggregate_run.cc
+  aggregate_stepper.cc
   aggregate_stiffness.cc
   box_config.cc
   box_run.cc

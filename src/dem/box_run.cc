@@ -321,11 +321,7 @@ namespace cocoa::dem
     const SteppingTimes times = step_box(c, out, checkpoint, sim, launches, removal, *floor,
                                          quantiles, snapshots, start_step, verbose);
 
-    for (const auto &g : sim.grains().v)
-      if (!std::isfinite(g.x + g.y + g.z))
-        throw RunError("A grain velocity became non-finite: the time step is "
-                       "too large for these contacts (lower 'DEM/Time/Safety "
-                       "factor').");
+    require_finite_velocities(sim);
     snapshots.write(out, sim.grains(), sim.time());
     quantiles.write(out.file("quantiles.csv"));
     launches.write(out.file("launches.h5"), system, c.output.hist_min, c.output.hist_max,

@@ -6,7 +6,7 @@ namespace cocoa::dem
 {
   BoxStepper::BoxStepper(Simulation &sim, LaunchRecorder &launches, LaunchRemoval &removal,
                          const FloorMotion &floor, unsigned long check_every)
-    : sim(sim)
+    : SimulationStepper(sim)
     , launches(launches)
     , removal(removal)
     , floor(floor)
@@ -38,11 +38,5 @@ namespace cocoa::dem
           go_on = step_done({step, s.time()});
         });
       }
-  }
-
-  void
-  BoxStepper::checkpointed()
-  {
-    sim.request_rebuild();
   }
 } // namespace cocoa::dem

@@ -6,15 +6,14 @@
 // the Simulation const.
 #pragma once
 
-#include "common/time_loop.h"
 #include "dem/floor_motion.h"
 #include "dem/launch_recorder.h"
 #include "dem/launch_removal.h"
-#include "dem/simulation.h"
+#include "dem/simulation_stepper.h"
 
 namespace cocoa::dem
 {
-  class BoxStepper : public BatchStepper<Simulation>
+  class BoxStepper : public SimulationStepper
   {
   public:
     /// @p check_every: steps between launch-removal checks (0: no removal).
@@ -25,12 +24,6 @@ namespace cocoa::dem
     advance_steps(const LoopClock &now, unsigned long n, double dt,
                   const std::function<bool(const LoopClock &)> &step_done) override;
 
-    const Simulation &
-    state() const override
-    {
-      return sim;
-    }
-
     /// The launch removal's end criterion held at its last check.
     bool
     finished() const override
@@ -38,13 +31,7 @@ namespace cocoa::dem
       return ended;
     }
 
-    /// After a checkpoint the neighbour list is built anew, as a run resumed
-    /// from it builds it, so that both continue alike.
-    void
-    checkpointed() override;
-
   private:
-    Simulation         &sim;
     LaunchRecorder     &launches;
     LaunchRemoval      &removal;
     const FloorMotion  &floor;

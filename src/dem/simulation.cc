@@ -1,5 +1,7 @@
 #include "dem/simulation.h"
 
+#include "common/error.h"
+
 #include <omp.h>
 
 #include <cmath>
@@ -486,5 +488,14 @@ namespace cocoa::dem
               settings.gravity.y * particles.xr[i].y +
               settings.gravity.z * particles.xr[i].z);
     return e;
+  }
+
+  void
+  require_finite_velocities(const Simulation &sim)
+  {
+    for (const auto &v : sim.grains().v)
+      if (!std::isfinite(v.x + v.y + v.z))
+        throw RunError("A grain velocity became non-finite: the time step is too large "
+                       "for these contacts (lower 'DEM/Time/Safety factor').");
   }
 } // namespace cocoa::dem

@@ -205,4 +205,10 @@ namespace cocoa::dem
     int
     kick_range(long b, long e, double t, double cut);
   };
+
+  /// RunError if a grain velocity of @p sim is not finite (the time step
+  /// was too large for its contacts); the box and the aggregate after their
+  /// last step.
+  void
+  require_finite_velocities(const Simulation &sim);
 } // namespace cocoa::dem

@@ -1,6 +1,7 @@
 // The common time loop (src/common/time_loop.h): the order of the stepper,
 // the observers, the checkpoints and the signal stop; a restart from a
-// checkpoint continues bit for bit; a signal stops after a whole step with
+// checkpoint continues bit for bit; Stepper::observed between the
+// observers and the progress line; a signal stops after a whole step with
 // a checkpoint, never after the last step.
 #include "common/time_loop.h"
 
@@ -48,6 +49,18 @@ namespace
     }
   };
 
+  /// Logs Stepper::observed too, the end of a step the observers do not
+  /// see (the DEM aggregate's closing gravity kick).
+  class ObservedOscillator : public OscillatorStepper
+  {
+  public:
+    void
+    observed(const LoopClock &c) override
+    {
+      log->push_back("observed " + std::to_string(c.step));
+    }
+  };
+
   struct Stop : std::runtime_error
   {
     using std::runtime_error::runtime_error;
@@ -74,7 +87,7 @@ TEST(Schedule, EveryIntervalWhenAndOrAt)
 TEST(TimeLoop, OrderOfStepObserversProgressAndCheckpoints)
 {
   std::vector<std::string> log;
-  OscillatorStepper        stepper;
+  ObservedOscillator       stepper;
   stepper.log = &log;
   TimeLoop<Oscillator> loop(4, 0.5);
   loop.before_step(Schedule::every(2), [&](const LoopClock &c, const Oscillator &) {
@@ -93,10 +106,19 @@ TEST(TimeLoop, OrderOfStepObserversProgressAndCheckpoints)
       return 0;
     },
     [](int, const LoopClock &) {});
+  cocoa::Progress progress("test", 4, false);
+  loop.progress(
+    progress,
+    [&](const Oscillator &) {
+      log.push_back("progress");
+      return std::string();
+    },
+    Schedule::every(2));
   EXPECT_EQ(loop.run(stepper), 4u);
   const std::vector<std::string> expected = {
-    "before 0",     "step 0",   "after 1", "poll",    "step 1", "after 2", "poll",
-    "checkpoint 2", "before 2", "step 2",  "after 3", "poll",   "step 3",  "after 4"};
+    "before 0",   "step 0",   "after 1", "observed 1",   "poll",       "step 1",  "after 2",
+    "observed 2", "progress", "poll",    "checkpoint 2", "before 2",   "step 2",  "after 3",
+    "observed 3", "poll",     "step 3",  "after 4",      "observed 4", "progress"};
   EXPECT_EQ(log, expected);
 }
 

@@ -148,7 +148,7 @@ namespace cocoa::dem
     std::uint16_t *__restrict  nc   = p.contacts.data();
     const std::uint32_t *__restrict nb  = nl.neighbour.data();
     const std::uint32_t *__restrict own = nl.owner.data();
-    Vec3 *__restrict                hist = nl.history.data();
+    Vec3 *__restrict                hist = nl.springs.per_pair.data();
     const double lx = d.lx, ly = d.ly, ilx = 1 / d.lx, ily = 1 / d.ly;
     constexpr unsigned int chunk = 256;
     alignas(64) double     cx[chunk], cy[chunk], cz[chunk], cr2[chunk];

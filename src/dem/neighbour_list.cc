@@ -35,78 +35,11 @@ namespace cocoa::dem
   }
 
   void
-  NeighbourList::index_springs(std::size_t                       n_ids,
-                               const std::vector<std::uint32_t> &ids,
-                               const std::vector<Vec3> &         springs)
-  {
-    // Both directions: grain a sees (b, s), grain b sees (a, -s).
-    pend_begin.assign(n_ids + 1, 0);
-    const std::size_t m = springs.size();
-    for (std::size_t k = 0; k < m; ++k)
-      {
-        ++pend_begin[ids[2 * k] + 1];
-        ++pend_begin[ids[2 * k + 1] + 1];
-      }
-    for (std::size_t i = 0; i < n_ids; ++i)
-      pend_begin[i + 1] += pend_begin[i];
-    pend_other.resize(2 * m);
-    pend_spring.resize(2 * m);
-    std::vector<std::uint32_t> fill(pend_begin.begin(), pend_begin.end() - 1);
-    for (std::size_t k = 0; k < m; ++k)
-      {
-        const auto a = ids[2 * k], b = ids[2 * k + 1];
-        pend_other[fill[a]]    = b;
-        pend_spring[fill[a]++] = springs[k];
-        pend_other[fill[b]]    = a;
-        pend_spring[fill[b]++] = -springs[k];
-      }
-    have_pending = true;
-  }
-
-  void
-  NeighbourList::springs_by_id(const Particles &           p,
-                               std::vector<std::uint32_t> &ids,
-                               std::vector<Vec3> &         springs) const
-  {
-    ids.clear();
-    springs.clear();
-    if (begin.size() != p.size() + 1)
-      return;
-    for (std::size_t i = 0; i < p.size(); ++i)
-      for (std::uint32_t s = begin[i]; s < begin[i + 1]; ++s)
-        {
-          const Vec3 &h = history[s];
-          if (h.x != 0 || h.y != 0 || h.z != 0)
-            {
-              ids.push_back(p.id[i]);
-              ids.push_back(p.id[neighbour[s]]);
-              springs.push_back(h);
-            }
-        }
-  }
-
-  void
-  NeighbourList::set_pending_springs(const std::vector<std::uint32_t> &ids,
-                                     const std::vector<Vec3> &springs)
-  {
-    std::uint32_t n_ids = 0;
-    for (auto i : ids)
-      n_ids = std::max(n_ids, i + 1);
-    index_springs(n_ids, ids, springs);
-  }
-
-  void
   NeighbourList::build(Particles &p, const Domain &d)
   {
     const std::size_t n = p.size();
     // 1. Keep the springs of the current list, by grain number.
-    if (!have_pending)
-      {
-        std::vector<std::uint32_t> ids;
-        std::vector<Vec3>          springs;
-        springs_by_id(p, ids, springs);
-        index_springs(n, ids, springs);
-      }
+    springs.keep(p, begin, neighbour);
 
     // 2. Wrap periodic positions and find the cell of every active grain.
     //    A box's grid spans its footprint; an open domain's grid spans the
@@ -383,7 +316,7 @@ namespace cocoa::dem
         };
         fit(neighbour);
         fit(owner);
-        fit(history); // (zeroed by each thread below)
+        fit(springs.per_pair); // (zeroed by each thread below)
         // The units' costs carry over when the grid has the same units
         // (they cover about the same grains); otherwise back to the model.
         if (units.size() != n_units_before || unit_cost.size() != units.size())
@@ -403,27 +336,9 @@ namespace cocoa::dem
         std::fill(owner.begin() + begin[i], owner.begin() + begin[i + 1],
                   static_cast<std::uint32_t>(i));
       // Install the springs carried over from the previous list.
-      std::fill(history.begin() + begin[b], history.begin() + begin[e], Vec3{});
-      for (long i = b; i < e; ++i)
-        {
-          const std::uint32_t a = p.id[i];
-          if (a + 1 < pend_begin.size() && pend_begin[a] != pend_begin[a + 1])
-            for (std::uint32_t t = begin[i]; t < begin[i + 1]; ++t)
-              {
-                const std::uint32_t bj = p.id[neighbour[t]];
-                for (std::uint32_t q = pend_begin[a]; q < pend_begin[a + 1]; ++q)
-                  if (pend_other[q] == bj)
-                    {
-                      history[t] = pend_spring[q];
-                      break;
-                    }
-              }
-        }
+      springs.install(p, begin, neighbour, b, e);
     }
-    have_pending = false;
-    pend_begin.clear();
-    pend_other.clear();
-    pend_spring.clear();
+    springs.installed();
 
     x_at_build.resize(n);
 #pragma omp parallel for schedule(static)

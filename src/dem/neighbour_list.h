@@ -5,7 +5,8 @@
 // pairs closer than r_i + r_j + skin is built in CSR form. The list is
 // rebuilt only when some grain has moved more than skin / 2 since the last
 // build. The tangential springs of the contacts are stored per pair and
-// carried over from one list to the next by grain number.
+// carried over from one list to the next by grain number (ContactSprings,
+// contact_springs.h).
 //
 // Because a pair (i, j > i) lies in the same z-layer of cells or in the next,
 // and in the same y-row of cells or an adjacent one, the force loop runs over
@@ -21,6 +22,7 @@
 // still receives its contributions in the same order for any thread count.
 #pragma once
 
+#include "dem/contact_springs.h"
 #include "dem/domain.h"
 #include "dem/particles.h"
 
@@ -52,8 +54,8 @@ namespace cocoa::dem
     /// The grain i of each pair: owner[s] = i for s in [begin[i], begin[i+1])
     /// (so that the force loop runs over pairs without a loop per grain).
     std::vector<std::uint32_t> owner;
-    /// Tangential spring of each pair, i relative to j [m].
-    std::vector<Vec3> history;
+    /// The tangential spring of each pair (springs.per_pair).
+    ContactSprings springs;
     /// Grains of z-layer k of cells: [layer_begin[k], layer_begin[k+1]).
     /// Grains after layer_begin.back() are ballistic (not in the list).
     std::vector<std::uint32_t> layer_begin;
@@ -96,7 +98,7 @@ namespace cocoa::dem
     memory_bytes() const
     {
       return begin.capacity() * 4 + neighbour.capacity() * 4 + owner.capacity() * 4 +
-             history.capacity() * sizeof(Vec3) + layer_begin.capacity() * 4 +
+             springs.memory_bytes() + layer_begin.capacity() * 4 +
              units.capacity() * 8 + by_place.capacity() * 4 +
              pred_begin.capacity() * 4 + pred.capacity() * 4 +
              unit_thread.capacity() * 2 + order.capacity() * 4 + unit_spent.capacity() * 8 +
@@ -125,11 +127,16 @@ namespace cocoa::dem
     /// relative to j): what a checkpoint stores.
     void
     springs_by_id(const Particles &p, std::vector<std::uint32_t> &ids,
-                  std::vector<Vec3> &springs) const;
+                  std::vector<Vec3> &out) const
+    {
+      springs.by_id(p, begin, neighbour, ids, out);
+    }
     /// Springs to install at the next build (from a checkpoint).
     void
-    set_pending_springs(const std::vector<std::uint32_t> &ids,
-                        const std::vector<Vec3> &springs);
+    set_pending_springs(const std::vector<std::uint32_t> &ids, const std::vector<Vec3> &in)
+    {
+      springs.set_pending(ids, in);
+    }
 
   private:
     double skin_;
@@ -150,14 +157,5 @@ namespace cocoa::dem
         b += f.capacity() * 4;
       return b;
     }
-    // Springs waiting to be installed: per grain id, (other id, spring).
-    std::vector<std::uint32_t> pend_begin, pend_other;
-    std::vector<Vec3>          pend_spring;
-    bool                       have_pending = false;
-
-    void
-    index_springs(std::size_t n_ids,
-                  const std::vector<std::uint32_t> &ids,
-                  const std::vector<Vec3> &springs);
   };
 } // namespace cocoa::dem

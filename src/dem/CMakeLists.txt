@@ -21,6 +21,7 @@ add_library(cocoa_dem STATIC
   launch_removal.cc
   neighbour_list.cc
   packing.cc
+  pair_schedule.cc
   particles.cc
   quantile_recorder.cc
   section_sampler.cc

@@ -14,7 +14,7 @@
 // grains). Every grain receives its contributions in colour order, then list
 // order, whatever the number of threads.
 //
-// Threads: NeighbourList::plan_units(nt) first (one thread), then
+// Threads: PairSchedule::plan(nt) first (one thread), then
 // add_pair_forces() from every thread of a parallel region, each with the
 // team size and its thread number (it ends with a barrier), or outside one
 // with 1 and 0. compute() opens its own region and plans itself.
@@ -290,35 +290,36 @@ namespace cocoa::dem
                                    const Domain &d, double dt, int nt,
                                    int id) const
   {
-    // Thread id runs its units (NeighbourList::plan_units: a contiguous run
+    // Thread id runs its units (PairSchedule::plan: a contiguous run
     // of the units by place in the bed) in colour order. Before a unit it
     // waits only for the units of earlier colours that write the same grains
     // and belong to another thread (a flag per unit, set when the unit is
     // done): no barrier between colours, and each grain receives its
     // contributions in the order of a one-thread run. Each unit is timed for
     // the next plan.
-    if (nl.planned_threads != nt)
+    PairSchedule &ps = nl.schedule;
+    if (ps.planned_threads != nt)
       {
         // (a programming error; no exception may leave a parallel region)
         std::fprintf(stderr, "cocoa-dem: internal error: pair units planned for %d "
-                             "threads, evaluated by %d\n", nl.planned_threads, nt);
+                             "threads, evaluated by %d\n", ps.planned_threads, nt);
         std::abort();
       }
-    const std::uint32_t        epoch = nl.epoch;
-    const std::uint16_t *      owner = nl.unit_thread.data();
-    std::uint32_t *            done  = nl.unit_done.data();
+    const std::uint32_t        epoch = ps.epoch;
+    const std::uint16_t *      owner = ps.unit_thread.data();
+    std::uint32_t *            done  = ps.unit_done.data();
     auto run = [&](auto rot, auto periodic, auto rolling) {
-      for (std::uint32_t o = nl.order_begin[id]; o < nl.order_begin[id + 1]; ++o)
+      for (std::uint32_t o = ps.order_begin[id]; o < ps.order_begin[id + 1]; ++o)
         {
-          const std::uint32_t u = nl.order[o];
-          for (std::uint32_t q = nl.pred_begin[u]; q < nl.pred_begin[u + 1]; ++q)
-            if (owner[nl.pred[q]] != id)
-              wait_for_flag(done + nl.pred[q], epoch);
+          const std::uint32_t u = ps.order[o];
+          for (std::uint32_t q = ps.pred_begin[u]; q < ps.pred_begin[u + 1]; ++q)
+            if (owner[ps.pred[q]] != id)
+              wait_for_flag(done + ps.pred[q], epoch);
           const std::uint64_t t0 = cycle_count();
           pairs<decltype(rot)::value, decltype(periodic)::value,
-                decltype(rolling)::value>(p, nl, d, dt, nl.units[u].first,
-                                          nl.units[u].second);
-          nl.unit_spent[u] = cycle_count() - t0;
+                decltype(rolling)::value>(p, nl, d, dt, ps.units[u].first,
+                                          ps.units[u].second);
+          ps.unit_spent[u] = cycle_count() - t0;
           __atomic_store_n(done + u, epoch, __ATOMIC_RELEASE);
         }
       // every force is complete after this
@@ -350,7 +351,7 @@ namespace cocoa::dem
 #pragma omp parallel
     {
 #pragma omp single
-      nl.plan_units(omp_get_num_threads());
+      nl.schedule.plan(omp_get_num_threads());
 #pragma omp for schedule(static)
       for (long i = 0; i < n; ++i)
         {

@@ -10,7 +10,7 @@
 // the other waiting at the barriers (the lower half holds the glued grains;
 // the cause was not measured further). Which thread moves a grain changes no
 // result, so timing noise changes only the speed. The pair units are shared
-// the same way (NeighbourList::plan_units).
+// the same way (PairSchedule::plan).
 #pragma once
 
 #include <algorithm>

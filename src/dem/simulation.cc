@@ -187,7 +187,7 @@ namespace cocoa::dem
   {
     drift_share.plan(nt);
     kick_share.plan(nt);
-    list.plan_units(nt);
+    list.schedule.plan(nt);
   }
 
   void
@@ -295,7 +295,7 @@ namespace cocoa::dem
     // starts the next (the callback, the clock, the floor and the threads'
     // shares). Each thread moves its own contiguous range of grains in each
     // half step (drift_share, kick_share: cut by measured cost) and runs
-    // about the same slab's pair units (NeighbourList::plan_units), so most
+    // about the same slab's pair units (PairSchedule::plan), so most
     // of the data it writes stays in its own core's cache. The region is
     // left only to rebuild the neighbour list (mid-step, after the drift)
     // and when the n steps are done. The half steps are separate functions

@@ -1,10 +1,10 @@
-// The pair loop's work units (NeighbourList::units) are what makes threaded
+// The pair loop's work units (PairSchedule::units) are what makes threaded
 // force evaluation race-free and independent of the thread count: they must
 // cover every grain of the list exactly once, and within one colour no two
 // units may write to the same grain (a unit writes to its own grains and to
 // all their list neighbours). Also the pairs' owners, the units each unit
 // must wait for (every earlier-colour unit that writes one of its grains),
-// the threads' plans (NeighbourList::plan_units), and the threads' shares of
+// the threads' plans (PairSchedule::plan), and the threads' shares of
 // a loop over grains by measured cost (GrainShare).
 // Checked on random beds in periodic boxes of 3 to 40 cells across, closed
 // boxes, and an open domain.
@@ -41,10 +41,10 @@ namespace
     NeighbourList nl(1e-4, 5e-4);
     nl.build(p, d);
     const std::size_t n_active = nl.layer_begin.back();
-    ASSERT_GT(nl.units.size(), 0u) << what;
+    ASSERT_GT(nl.schedule.units.size(), 0u) << what;
     // Cover the list's grains exactly once.
     std::vector<int> covered(n_active, 0);
-    for (const auto &u : nl.units)
+    for (const auto &u : nl.schedule.units)
       for (std::uint32_t i = u.first; i < u.second; ++i)
         ++covered[i];
     for (std::size_t i = 0; i < n_active; ++i)
@@ -58,8 +58,8 @@ namespace
     // grain, the later one lists the earlier one (and lists only units of
     // earlier colours).
     std::vector<std::vector<std::uint32_t>> writers(p.size());
-    for (std::uint32_t u = 0; u < nl.units.size(); ++u)
-      for (std::uint32_t i = nl.units[u].first; i < nl.units[u].second; ++i)
+    for (std::uint32_t u = 0; u < nl.schedule.units.size(); ++u)
+      for (std::uint32_t i = nl.schedule.units[u].first; i < nl.schedule.units[u].second; ++i)
         {
           auto add = [&](std::uint32_t g) {
             if (writers[g].empty() || writers[g].back() != u)
@@ -71,14 +71,14 @@ namespace
         }
     auto colour = [&](std::uint32_t u) {
       int c = 0;
-      while (u >= nl.colour_begin[c + 1])
+      while (u >= nl.schedule.colour_begin[c + 1])
         ++c;
       return c;
     };
-    ASSERT_EQ(nl.pred_begin.size(), nl.units.size() + 1) << what;
-    for (std::uint32_t v = 0; v < nl.units.size(); ++v)
-      for (std::uint32_t q = nl.pred_begin[v]; q < nl.pred_begin[v + 1]; ++q)
-        ASSERT_LT(colour(nl.pred[q]), colour(v)) << what << ": unit " << v;
+    ASSERT_EQ(nl.schedule.pred_begin.size(), nl.schedule.units.size() + 1) << what;
+    for (std::uint32_t v = 0; v < nl.schedule.units.size(); ++v)
+      for (std::uint32_t q = nl.schedule.pred_begin[v]; q < nl.schedule.pred_begin[v + 1]; ++q)
+        ASSERT_LT(colour(nl.schedule.pred[q]), colour(v)) << what << ": unit " << v;
     for (std::size_t g = 0; g < p.size(); ++g)
       for (std::size_t a = 0; a < writers[g].size(); ++a)
         for (std::size_t b = 0; b < writers[g].size(); ++b)
@@ -86,8 +86,8 @@ namespace
             const std::uint32_t u = writers[g][a], v = writers[g][b];
             if (colour(u) >= colour(v))
               continue;
-            const auto first = nl.pred.begin() + nl.pred_begin[v],
-                       last  = nl.pred.begin() + nl.pred_begin[v + 1];
+            const auto first = nl.schedule.pred.begin() + nl.schedule.pred_begin[v],
+                       last  = nl.schedule.pred.begin() + nl.schedule.pred_begin[v + 1];
             ASSERT_TRUE(std::find(first, last, u) != last)
               << what << ": units " << u << " and " << v << " both write grain "
               << g << " but " << v << " does not wait for " << u;
@@ -96,34 +96,34 @@ namespace
     // each thread's units one contiguous run of the bed (by place).
     for (int nt = 1; nt <= 5; ++nt)
       {
-        nl.plan_units(nt);
-        ASSERT_EQ(nl.order_begin.size(), std::size_t(nt) + 1) << what;
-        std::vector<int> seen(nl.units.size(), 0);
+        nl.schedule.plan(nt);
+        ASSERT_EQ(nl.schedule.order_begin.size(), std::size_t(nt) + 1) << what;
+        std::vector<int> seen(nl.schedule.units.size(), 0);
         for (int t = 0; t < nt; ++t)
-          for (std::uint32_t o = nl.order_begin[t]; o < nl.order_begin[t + 1]; ++o)
+          for (std::uint32_t o = nl.schedule.order_begin[t]; o < nl.schedule.order_begin[t + 1]; ++o)
             {
-              const std::uint32_t u = nl.order[o];
+              const std::uint32_t u = nl.schedule.order[o];
               ++seen[u];
-              ASSERT_EQ(nl.unit_thread[u], t) << what;
-              if (o > nl.order_begin[t])
+              ASSERT_EQ(nl.schedule.unit_thread[u], t) << what;
+              if (o > nl.schedule.order_begin[t])
                 {
-                  ASSERT_LE(colour(nl.order[o - 1]), colour(u))
+                  ASSERT_LE(colour(nl.schedule.order[o - 1]), colour(u))
                     << what << ": " << nt << " threads, thread " << t
                     << " runs a unit of an earlier colour after a later one";
                 }
             }
-        for (std::size_t u = 0; u < nl.units.size(); ++u)
+        for (std::size_t u = 0; u < nl.schedule.units.size(); ++u)
           ASSERT_EQ(seen[u], 1) << what << ": unit " << u << ", " << nt << " threads";
-        for (std::size_t k = 1; k < nl.by_place.size(); ++k)
-          ASSERT_LE(nl.unit_thread[nl.by_place[k - 1]], nl.unit_thread[nl.by_place[k]])
+        for (std::size_t k = 1; k < nl.schedule.by_place.size(); ++k)
+          ASSERT_LE(nl.schedule.unit_thread[nl.schedule.by_place[k - 1]], nl.schedule.unit_thread[nl.schedule.by_place[k]])
             << what << ": " << nt << " threads: a thread's units are not one run of the bed";
       }
     // Disjoint write sets within each colour.
     for (int c = 0; c < 4; ++c)
       {
         std::vector<long> owner(p.size(), -1);
-        for (std::uint32_t u = nl.colour_begin[c]; u < nl.colour_begin[c + 1]; ++u)
-          for (std::uint32_t i = nl.units[u].first; i < nl.units[u].second; ++i)
+        for (std::uint32_t u = nl.schedule.colour_begin[c]; u < nl.schedule.colour_begin[c + 1]; ++u)
+          for (std::uint32_t i = nl.schedule.units[u].first; i < nl.schedule.units[u].second; ++i)
             {
               auto claim = [&](std::uint32_t g) {
                 ASSERT_TRUE(owner[g] == -1 || owner[g] == long(u))

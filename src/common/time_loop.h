@@ -171,15 +171,33 @@ namespace cocoa
   class LoopTimes
   {
   public:
+    /// @p seconds more in @p part, and one more call of it (@p calls 0: a
+    /// correction of its time, not a call).
     void
-    add(const std::string &part, double seconds)
+    add(const std::string &part, double seconds, unsigned long calls = 1)
     {
       auto it =
         std::find_if(parts.begin(), parts.end(), [&](const auto &p) { return p.first == part; });
       if (it == parts.end())
-        parts.emplace_back(part, seconds);
+        {
+          parts.emplace_back(part, seconds);
+          counts.push_back(calls);
+        }
       else
-        it->second += seconds;
+        {
+          it->second += seconds;
+          counts[it - parts.begin()] += calls;
+        }
+    }
+
+    /// How often @p part ran (0 if never).
+    unsigned long
+    calls(const std::string &part) const
+    {
+      for (std::size_t i = 0; i < parts.size(); ++i)
+        if (parts[i].first == part)
+          return counts[i];
+      return 0;
     }
 
     /// The parts in the order they first took time.
@@ -212,6 +230,7 @@ namespace cocoa
 
   private:
     std::vector<std::pair<std::string, double>> parts;
+    std::vector<unsigned long>                  counts;
   };
 
   /// Runs @p f and adds its wall time to @p part of @p times (also when it
@@ -227,8 +246,14 @@ namespace cocoa
       std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
       ~Add()
       {
-        times.add(part,
-                  std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+        try
+          {
+            times.add(
+              part,
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+          }
+        catch (...) // (never throw from a destructor, during unwinding least)
+          {}
       }
     } add{times, part};
     f();
@@ -331,8 +356,25 @@ namespace cocoa
       check_start(first);
       if (!before.empty())
         throw std::logic_error("TimeLoop: a batch stepper takes no before-step observers");
-      unsigned long last    = first;
-      const double  besides = loop_times.besides_step();
+      unsigned long last = first;
+      // The after-step work runs inside the stepper's call: its time comes
+      // off "step" again, also when the call ends by an exception (a stop).
+      struct Exclude
+      {
+        LoopTimes   &times;
+        bool         on;
+        const double besides = times.besides_step();
+        ~Exclude()
+        {
+          try
+            {
+              if (on)
+                times.add("step", -(times.besides_step() - besides), 0);
+            }
+          catch (...)
+            {}
+        }
+      } exclude{loop_times, accounting};
       if (first < n_steps)
         timed("step", [&] {
           stepper.advance_steps({first, clock_time(first)}, n_steps - first, dt,
@@ -341,8 +383,6 @@ namespace cocoa
                                   return step_done(next, stepper);
                                 });
         });
-      // (the after-step work ran inside the stepper's call)
-      loop_times.add("step", -(loop_times.besides_step() - besides));
       return last - first;
     }
 
@@ -359,7 +399,17 @@ namespace cocoa
       return n_steps;
     }
 
-    /// Where the wall time of the runs so far went.
+    /// Account the wall time of the parts (off by default: two clock reads
+    /// and a lookup per part and step, which a DEM step of microseconds
+    /// would feel).
+    TimeLoop &
+    account_time(bool on = true)
+    {
+      accounting = on;
+      return *this;
+    }
+
+    /// Where the wall time of the runs so far went (with account_time()).
     const LoopTimes &
     times() const
     {
@@ -378,7 +428,10 @@ namespace cocoa
     void
     timed(const std::string &part, F &&f)
     {
-      cocoa::timed(loop_times, part, std::forward<F>(f));
+      if (accounting)
+        cocoa::timed(loop_times, part, std::forward<F>(f));
+      else
+        f();
     }
 
     /// What follows a step, with the clock after it: the after-step
@@ -436,5 +489,6 @@ namespace cocoa
     std::function<std::string(const State &)>   progress_extra;
     Schedule                                    progress_when;
     LoopTimes                                   loop_times;
+    bool                                        accounting = false;
   };
 } // namespace cocoa

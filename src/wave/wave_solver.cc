@@ -122,6 +122,7 @@ namespace cocoa::wave
     void record_energy(const WaveState &st, CsvWriter *energy_csv);
     void write_results(OutputDirectory *out, ReceiverSet *receivers, const RunSummary &summary,
                        CsvWriter &energy_csv);
+    /// The energy budget after a leapfrog step.
     void energies(double I_n, double dt, double body_work, StepInfo &info);
     std::array<double, 2> patch_dots(const VectorType &a, const VectorType &b) const;
     double initial_energy();
@@ -723,8 +724,8 @@ namespace cocoa::wave
         sep = ", ";
       }
     os << "; the loop costs " << summary.wall_time / summary.kernel_time
-       << " x the kernel (" << 100 * (summary.wall_time / summary.kernel_time - 1)
-       << " % beyond it; kernel alone " << kernel_rate(summary) / 1e6
+       << " x the kernel alone (" << 100 * (summary.wall_time / summary.kernel_time - 1)
+       << " % beyond it; the kernel alone " << kernel_rate(summary) / 1e6
        << " million dof-updates/s)\n";
     return os.str();
   }
@@ -847,7 +848,10 @@ namespace cocoa::wave
     }
 
     /// The wall time of the step's parts: "kernel" (the operator's leapfrog
-    /// step), "source" (the projectile or the load), "energy sums".
+    /// step, as cocoa-bench-wave times it; at the energy budget's steps the
+    /// elastoplastic operator also sums its stored energy there), "source"
+    /// (the projectile or the load), "energy sums" (the budget's pass over
+    /// the vectors).
     const LoopTimes &
     times() const
     {
@@ -1162,6 +1166,7 @@ namespace cocoa::wave
           snapshots->write(0, u, v);
       }
     TimeLoop<WaveState> loop(n_steps, dt);
+    loop.account_time();
     observe(loop, out, receivers.get(), snapshots.get(), energy_csv, energy, rows);
     Progress progress(newmark ? "wave (implicit)" : "wave", n_steps, verbose && out,
                       s.progress_interval, start);
@@ -1178,11 +1183,16 @@ namespace cocoa::wave
     // (the steps of this run: a resumed run did fewer)
     summary.dof_updates_per_second =
       double(n_steps - start) * dof_handler.n_dofs() / std::max(summary.wall_time, 1e-30);
+    double kernel_alone = 0; // the operator's steps
     if (const auto *leapfrog = dynamic_cast<const Leapfrog *>(stepper.get()))
-      summary.loop_times = leapfrog->times().all();
+      {
+        summary.loop_times = leapfrog->times().all();
+        kernel_alone       = leapfrog->times().of("kernel");
+      }
     for (const auto &part : loop.times().all())
       summary.loop_times.push_back(part);
     share_loop_times(summary);
+    summary.kernel_time = Utilities::MPI::max(kernel_alone, comm);
     // Newmark: the momentum is the impulse applied (internal forces sum to zero).
     summary.impulse = newmark ? summary.last.momentum : impulse;
     if (projectile)
@@ -1220,10 +1230,6 @@ namespace cocoa::wave
     summary.loop_times_max.assign(mine.size(), 0.0);
     Utilities::MPI::max(ArrayView<const double>(mine), comm,
                         ArrayView<double>(summary.loop_times_max));
-    summary.kernel_time    = 0;
-    for (unsigned i = 0; i < names.size(); ++i)
-      if (names[i] == "kernel")
-        summary.kernel_time = summary.loop_times_max[i];
   }
 
   std::vector<VectorType *>
@@ -1450,6 +1456,7 @@ namespace cocoa::wave
       .add("dof_updates_per_second_per_rank",
            summary.dof_updates_per_second / Utilities::MPI::n_mpi_processes(comm))
       .add("loop_wall_time_s", loop_times_json(summary))
+      .add("kernel_alone_s", summary.kernel_time)
       .add("kernel_dof_updates_per_second", kernel_rate(summary))
       .add("source_model", s.source.model)
       .add("source_time_function", time_function ? time_function->name()

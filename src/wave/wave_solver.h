@@ -62,15 +62,15 @@ namespace cocoa::wave
     double        wall_time  = 0;  ///< of the time loop [s]
     double        dof_updates_per_second = 0;
     /// Rank 0's wall time in each part of the loop [s]: "kernel" (the
-    /// operator's step), "source", "energy sums" (within the step; explicit
-    /// scheme), "step" (the stepper's whole step), then the observers
+    /// operator's step), "source", "energy sums" (within the step; explicit scheme),
+    /// "step" (the stepper's whole step), then the observers
     /// ("receivers", "snapshots", "energy budget"), "progress",
     /// "signal poll", "checkpoint".
     std::vector<std::pair<std::string, double>> loop_times;
     /// The same parts' largest time over the ranks [s] (a rank that waits
     /// for another at a collective counts that wait where it waits).
     std::vector<double> loop_times_max;
-    /// The operator's step alone, the largest over the ranks [s] (0: not
+    /// The operator's steps alone, the largest over the ranks [s] (0: not
     /// timed): a rank's wait for a slower one's kernel is the kernel's cost.
     double        kernel_time = 0;
     Vec3          impulse    = {{0, 0, 0}};

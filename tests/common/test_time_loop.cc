@@ -306,6 +306,7 @@ TEST(TimeLoop, WallTimeGoesToTheNamedPartsAndNotToTheBatchStepper)
   for (const bool batch : {false, true})
     {
       TimeLoop<Oscillator> loop(50, 0.1);
+      loop.account_time();
       loop.after_step(Schedule::every(10), nap, "napping");
       loop.after_step(Schedule::every(25), nap);
       loop.interrupt([] { return 0; }, [](int, const LoopClock &) {});
@@ -322,10 +323,39 @@ TEST(TimeLoop, WallTimeGoesToTheNamedPartsAndNotToTheBatchStepper)
       EXPECT_LT(t.of("step"), 0.02); // not the observers' 70 ms
       EXPECT_GE(t.of("signal poll"), 0.0);
       EXPECT_EQ(t.of("checkpoint"), 0.0); // never ran
+      EXPECT_EQ(t.calls("napping"), 5u);
+      EXPECT_EQ(t.calls("observers"), 2u);
+      EXPECT_EQ(t.calls("step"), batch ? 1u : 50u);
       EXPECT_NEAR(t.besides_step(), t.of("napping") + t.of("observers") + t.of("signal poll"),
                   1e-12);
       // The parts in the order they first took time (a batch stepper's once
       // its call returned).
       EXPECT_EQ(batch ? t.all().back().first : t.all().front().first, "step");
     }
+}
+
+TEST(TimeLoop, WithoutAccountingNoPartIsTimed)
+{
+  TimeLoop<Oscillator> loop(10, 0.1);
+  loop.after_step(
+    Schedule::every(1), [](const LoopClock &, const Oscillator &) {}, "named");
+  OscillatorStepper a;
+  loop.run(a);
+  EXPECT_TRUE(loop.times().all().empty());
+}
+
+TEST(TimeLoop, ABatchStepperStoppedBySignalKeepsItsStepTimeApart)
+{
+  // A stop (it throws out of the stepper's call) after a 20 ms checkpoint:
+  // the checkpoint's time is its own, not the step's.
+  TimeLoop<Oscillator> loop(50, 0.1);
+  loop.account_time();
+  loop.checkpoint(Schedule(), true, [](const LoopClock &, const Oscillator &) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  });
+  loop.interrupt([] { return 15; }, [](int, const LoopClock &) { throw Stop("stop"); });
+  BatchOscillator b;
+  EXPECT_THROW(loop.run(b), Stop);
+  EXPECT_GE(loop.times().of("checkpoint"), 0.02);
+  EXPECT_LT(loop.times().of("step"), 0.01);
 }

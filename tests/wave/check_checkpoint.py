@@ -73,7 +73,7 @@ SECTION_TIMES = [0.05, 0.3, 0.9]
 FILES = ["surface_history.h5", "cross_section.h5", "surface_summary.csv", "theta_bins.csv",
          "energy.csv"]
 TIMING = {"wall_time_loop_s", "dof_updates_per_second", "dof_updates_per_second_per_rank",
-          "loop_wall_time_s", "kernel_dof_updates_per_second",
+          "loop_wall_time_s", "kernel_alone_s", "kernel_dof_updates_per_second",
           "provenance"}
 failures = []
 

@@ -5,22 +5,13 @@
 // own.
 #include "common/interrupt.h"
 
+#include <deal.II/base/mpi.h>
+
 #include <gtest/gtest.h>
 #include <mpi.h>
 
 #include <csignal>
 #include <vector>
-
-namespace
-{
-  int
-  rank()
-  {
-    int r = 0;
-    MPI_Comm_rank(MPI_COMM_WORLD, &r);
-    return r;
-  }
-} // namespace
 
 TEST(PipelinedSignalPoll, EveryRankSeesTheSignalOnePollLater)
 {
@@ -30,7 +21,7 @@ TEST(PipelinedSignalPoll, EveryRankSeesTheSignalOnePollLater)
   std::vector<int>           seen;
   for (int k = 0; k < 6; ++k)
     {
-      if (k == 2 && rank() == 1)
+      if (k == 2 && dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 1)
         std::raise(SIGTERM); // before poll 2, on rank 1 only
       seen.push_back(poll());
     }

@@ -40,7 +40,6 @@ import os
 import random
 import re
 import shutil
-import signal
 import socket
 import subprocess
 import sys
@@ -50,7 +49,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import pipeline_harness as h  # noqa: E402
 
 sys.path.insert(0, os.path.join(h.SRC, "tests", "tools"))
-from mpi_kill import kill_all  # noqa: E402
+from mpi_kill import kill_all, term_ranks, wait_dead  # noqa: E402
 
 SEEDS = int(os.environ.get("COCOA_FAULT_SEEDS", "10"))
 WAVE_SEEDS = int(os.environ.get("COCOA_FAULT_WAVE_SEEDS", "5"))
@@ -85,6 +84,16 @@ def run_fixture(out, *extra, **kw):
     return h.run(h.command(out, ["--set", "Pipeline/Make figures=false"], *extra), **kw)
 
 
+def resumed_boxes(out):
+    """The DEM boxes whose log says they resumed from a checkpoint."""
+    found = []
+    for log in glob.glob(os.path.join(out, "dem", "theta_*", "dem.log")):
+        with open(log, errors="replace") as f:
+            if "dem: resuming from" in f.read():
+                found.append(os.path.basename(os.path.dirname(log)))
+    return sorted(found)
+
+
 def differences(out, ref):
     return h.differences(out, ref, h5=["ejecta/ejecta.h5", "dispersion/states.h5"],
                          text=["dispersion/heights.csv", "photometry/lightcurve.csv"])
@@ -100,18 +109,27 @@ if "pipeline" in PARTS:
     length = time.time() - t0
     expect("the uninterrupted run completes", rc == 0, log)
     print(f"     uninterrupted run: {length:.1f} s")
+    n_pipeline_resumed = 0
     for seed in range(1, SEEDS + 1):
         out = copy("kill")
         at = random.Random(seed).uniform(0.1, 0.9) * length
         p = subprocess.Popen(command(out), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                              start_new_session=True)
         time.sleep(at)
-        os.killpg(p.pid, signal.SIGKILL)
-        p.wait()
+        # mpirun, its ranks and what they started, all dead before the rerun
+        # (tests/tools/mpi_kill.py: a kill of mpirun's group left the ranks running).
+        n_killed = kill_all(p)
+        before = resumed_boxes(out)
         rc, log = run(out)
         bad = differences(out, ref) if rc == 0 else ["(resume failed)"]
-        expect(f"seed {seed}: kill -9 at {at:.1f} s, resumed: equal to the uninterrupted run", not bad,
-               ", ".join(bad) + "\n" + log)
+        boxes = sorted(set(resumed_boxes(out)) - set(before))
+        n_pipeline_resumed += bool(boxes)
+        where = (f"DEM boxes resumed from a checkpoint: {', '.join(boxes)}" if boxes else
+                 "no box resumed from a checkpoint")
+        expect(f"seed {seed}: kill -9 of {n_killed} processes at {at:.1f} s ({where}), resumed: "
+               "equal to the uninterrupted run", not bad, ", ".join(bad) + "\n" + log)
+    print(f"     pipeline: {n_pipeline_resumed} of {SEEDS} kills resumed a DEM box from its "
+          "checkpoint")
 
 # 1b. kill -9 at random moments of a longer wave stage (the tiny one steps
 # in 0.05 s, so that the kills above never land in it), with a periodic
@@ -133,8 +151,7 @@ if "wave" in PARTS:
         p = subprocess.Popen(command(out, *WAVE), stdout=subprocess.DEVNULL,
                              stderr=subprocess.DEVNULL, start_new_session=True)
         time.sleep(at)
-        os.killpg(p.pid, signal.SIGKILL)
-        p.wait()
+        n_killed = kill_all(p)
         # Where the kill came: a kill after the stage completed (under load
         # the run's length varies) leaves a complete manifest, and --only
         # wave then runs it again from the start.
@@ -151,7 +168,8 @@ if "wave" in PARTS:
         how = (f"resumed at step {resumed.group(1)}" if resumed else
                "after the stage had completed, run again" if done else
                "started again (no checkpoint yet)")
-        expect(f"wave seed {seed}: kill -9 at {at:.1f} s, {how}: equal to the uninterrupted wave",
+        expect(f"wave seed {seed}: kill -9 of {n_killed} processes at {at:.1f} s, {how}: equal to "
+               "the uninterrupted wave",
                not bad, ", ".join(bad) + "\n" + log)
         n_resumed += bool(resumed)
     # Kills before the first checkpoint or after the stage completed test no
@@ -280,9 +298,9 @@ if "dispersion" in PARTS:
     p, path = started(out, "sigterm")
     ok = when_dispersion_starts(p, path)
     time.sleep(0.5 * stage_length)
-    for r in h.ranks(p):
-        os.kill(r, signal.SIGTERM)
+    signalled = term_ranks(p)
     rc = p.wait(timeout=120)
+    wait_dead(signalled)
     with open(path) as f:
         log = f.read()
     rec = os.path.join(out, "interrupted.json")

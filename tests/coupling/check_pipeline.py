@@ -7,7 +7,6 @@ Leaves the complete run in OUT (the report test reads it)."""
 import os
 import re
 import shutil
-import signal
 import subprocess
 import sys
 
@@ -16,6 +15,8 @@ SRC = os.environ["COCOA_SOURCE"]
 MPI = os.environ.get("COCOA_MPIEXEC") or "mpirun"
 OUT = os.path.abspath("output/tiny_pipeline")
 PRM = os.path.join(SRC, "tests/coupling/prm/tiny_pipeline.prm")
+sys.path.insert(0, os.path.join(SRC, "tests", "tools"))
+from mpi_kill import kill_all  # noqa: E402
 STAGES = ["wave", "floor", "dem", "ejecta", "dispersion", "photometry", "report"]
 failures = []
 
@@ -102,9 +103,10 @@ for line in p.stdout:
     m = re.match(r"cocoa: dem (theta_\S+) done", line)
     if m:
         done_before.append(m.group(1))
-        os.killpg(p.pid, signal.SIGKILL)
+        kill_all(p)  # mpirun and every rank, dead before the rerun (tests/tools/mpi_kill.py)
         break
-p.wait()
+if p.poll() is None:
+    p.wait()
 expect("killed after a finished DEM box", len(done_before), 1)
 log = run(*args)
 expect("resume: earlier stages skipped", skipped(log)[:2], ["wave", "floor"])

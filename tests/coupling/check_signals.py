@@ -32,6 +32,9 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import pipeline_harness as h  # noqa: E402
 from pipeline_harness import same_h5, same_text, status, temporaries  # noqa: E402
 
+sys.path.insert(0, os.path.join(h.SRC, "tests", "tools"))
+from mpi_kill import ranks, term_ranks, wait_dead  # noqa: E402
+
 # Boxes of a few seconds each (the tiny ones end in a blink), periodic
 # checkpoints; no figures (not what is tested here).
 ARGS = ["--set", "Coupling/DEM/Flight time=3", "--set", "DEM/Checkpoint/Interval=0.05",
@@ -57,11 +60,12 @@ def interrupt(out, when, *extra, delay=1.0, to="ranks", stepping=False):
     with `stepping`, once some DEM box has written a periodic checkpoint:
     it is past its packing) send SIGTERM to every rank (what SLURM does at a
     time limit; mpirun then exits with their code) or to mpirun only (which
-    passes it on to the ranks and itself exits with 1: Open MPI 4.1);
-    returns (exit code, output)."""
+    passes it on to the ranks and itself exits with 1: Open MPI 4.1,
+    tests/tools/mpi_kill.py); returns (exit code, output) once mpirun and
+    every rank have ended."""
     p = subprocess.Popen(command(out, *extra), stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                          text=True, start_new_session=True)
-    log = []
+    log, signalled = [], []
     for line in p.stdout:
         log.append(line)
         if re.search(when, line):
@@ -71,12 +75,13 @@ def interrupt(out, when, *extra, delay=1.0, to="ranks", stepping=False):
                 time.sleep(0.01)
             time.sleep(delay)
             if to == "mpirun":
+                signalled = ranks(p)
                 p.send_signal(signal.SIGTERM)
             else:
-                for r in h.ranks(p):
-                    os.kill(r, signal.SIGTERM)
+                signalled = term_ranks(p)
             break
     rest, _ = p.communicate(timeout=120)
+    wait_dead(signalled)  # no rank outlives mpirun into the rerun
     return p.returncode, "".join(log) + rest
 
 

@@ -73,12 +73,6 @@ def run(cmd, **kw):
     return p.returncode, p.stdout
 
 
-def ranks(p):
-    """The processes mpirun @p p started (its children)."""
-    return [int(r) for r in subprocess.run(["pgrep", "-P", str(p.pid)], stdout=subprocess.PIPE,
-                                           text=True).stdout.split()]
-
-
 def same_h5(a, b):
     return os.path.exists(a) and os.path.exists(b) and h5_bytes(a) == h5_bytes(b)
 

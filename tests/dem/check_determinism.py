@@ -5,13 +5,14 @@ exactly as an uninterrupted run.
 Run by ctest with COCOA_BIN and COCOA_SOURCE set."""
 import os
 import shutil
-import signal
 import subprocess
 import sys
 import time
 
 import h5py
 import numpy as np
+sys.path.insert(0, os.path.join(os.environ["COCOA_SOURCE"], "tests", "tools"))
+from mpi_kill import kill_all  # noqa: E402
 
 BIN = os.path.join(os.environ["COCOA_BIN"], "cocoa-dem")
 PRM = os.path.join(os.environ["COCOA_SOURCE"], "tests/dem/prm/tiny_box.prm")
@@ -68,12 +69,12 @@ ok &= r and n > 0
 ck = "DEM/Checkpoint/Interval=1e-4"
 full, killed = os.path.join(WORK, "full"), os.path.join(WORK, "killed")
 run(full, packing, ck)
-p = subprocess.Popen(command(killed, packing, ck), stdout=subprocess.DEVNULL)
+p = subprocess.Popen(command(killed, packing, ck), stdout=subprocess.DEVNULL,
+                     start_new_session=True)
 deadline = time.time() + 300
 while not os.path.exists(os.path.join(killed, "checkpoint.h5")) and time.time() < deadline:
     time.sleep(0.01)
-p.send_signal(signal.SIGKILL)
-p.wait()
+kill_all(p)  # it and every process it started, gone (tests/tools/mpi_kill.py)
 if os.path.exists(os.path.join(killed, "final_state.h5")):
     print("FAIL: the run finished before it could be killed; the test proves nothing")
     ok = False

@@ -59,6 +59,8 @@ MPI = os.environ.get("COCOA_MPIEXEC") or "mpirun"
 PRM = os.path.join(SRC, "tests/wave/prm/small.prm")
 sys.path.insert(0, os.path.join(SRC, "tools"))
 from cocoapy import h5_bytes  # noqa: E402
+sys.path.insert(0, os.path.join(SRC, "tests", "tools"))
+from mpi_kill import kill_all, term_ranks, wait_dead  # noqa: E402
 SETS = ["Wave/Material/Rheology=elastoplastic", "Wave/Attenuation/Model=constant Q",
         "Wave/Attenuation/Qp=20", "Wave/Attenuation/Qs=10",
         "Wave/Source/Model=projectile contact", "Wave/Time stepping/End time=1.2",
@@ -111,22 +113,30 @@ def checkpoint_step(out):
 
 def interrupt(out, sig, np_=2):
     """Start the run on @p np_ ranks; once its first checkpoint exists, send
-    @p sig to every rank; returns (exit code, output, step of the checkpoint
-    seen)."""
-    p = subprocess.Popen(command(out, np_), stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                         text=True, start_new_session=True)
+    @p sig to every rank (SIGTERM: as a batch system does; SIGKILL: to every
+    rank and mpirun, tests/tools/mpi_kill.py); returns (exit code, output,
+    step of the checkpoint seen) once no rank of the run is alive."""
+    # The output to a file, not a pipe: a pipe that nobody reads while the
+    # loop below polls fills and blocks the ranks.
+    os.makedirs(out, exist_ok=True)
+    path = out + ".log"
+    with open(path, "w") as f:
+        p = subprocess.Popen(command(out, np_), stdout=f, stderr=subprocess.STDOUT,
+                             start_new_session=True)
     seen = None
     t0 = time.time()
     while p.poll() is None and time.time() - t0 < 120:
         seen = checkpoint_step(out)
         if seen is not None:
-            for r in subprocess.run(["pgrep", "-P", str(p.pid)], stdout=subprocess.PIPE,
-                                    text=True).stdout.split():
-                os.kill(int(r), sig)
+            if sig == signal.SIGKILL:
+                kill_all(p)
+            else:
+                wait_dead(term_ranks(p, sig), timeout=120)
             break
         time.sleep(0.005)
-    log, _ = p.communicate(timeout=120)
-    return p.returncode, log, seen
+    p.wait(timeout=120)
+    with open(path) as f:
+        return p.returncode, f.read(), seen
 
 
 # deal.II writes the date and time of writing into a comment of every

@@ -19,7 +19,6 @@ add_library(cocoa_coupling STATIC
   local_gravity.cc
   parameter_tools.cc
   pipeline.cc
-  run_identity.cc
   run_summary.cc
   surface_history.cc)
 target_link_libraries(cocoa_coupling cocoa_wave cocoa_dem cocoa_dispersion cocoa_photometry

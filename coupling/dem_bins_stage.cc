@@ -11,7 +11,7 @@
 #include "coupling/dem_members.h"
 #include "coupling/floor_stage.h"
 #include "coupling/parameter_tools.h"
-#include "coupling/run_identity.h"
+#include "common/run_identity.h"
 #include "dem/stage.h"
 
 #include <algorithm>

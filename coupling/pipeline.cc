@@ -19,7 +19,7 @@
 #include "coupling/ejecta_stage.h"
 #include "coupling/floor_stage.h"
 #include "coupling/parameter_tools.h"
-#include "coupling/run_identity.h"
+#include "common/run_identity.h"
 #include "coupling/run_summary.h"
 #include "dispersion/dispersion_stage.h"
 #include "photometry/photometry_stage.h"

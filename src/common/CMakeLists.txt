@@ -54,6 +54,7 @@ add_library(cocoa_common STATIC
   progress.cc
   provenance.cc
   receiver_metrics.cc
+  run_identity.cc
   sha256.cc
   surface_receivers.cc
   system.cc

@@ -5,6 +5,7 @@
 #include "common/error.h"
 #include "common/version.h"
 #include "common/interrupt.h"
+#include "common/run_identity.h"
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/multithread_info.h>
@@ -185,8 +186,12 @@ namespace cocoa
                         << std::endl;
             return 0;
           }
-        OutputDirectory out(p.get("Output directory"), stage.name,
-                            parameters_as_text(prm), comm, cl.overwrite);
+        // The run's identity: its physics, not its folder, its checkpoint
+        // interval or thread count (common/run_identity.h), so that a rerun
+        // with another checkpoint interval resumes and reuses the results.
+        const std::string text = parameters_as_text(prm);
+        OutputDirectory   out(p.get("Output directory"), stage.name, text, comm, cl.overwrite,
+                            run_identity(text, {{p.get("Output directory"), "<output>"}}));
         if (root)
           {
             std::cout << program << " " << cl.file << "\n"

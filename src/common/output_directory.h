@@ -58,7 +58,7 @@ namespace cocoa
   /// are simply replaced. The parameters in use are written to
   /// `<stage>.parameters.prm` next to the results. The parameter hash is
   /// taken over @p identity if given (the parameters without the folders
-  /// and thread counts: coupling/run_identity.h), else over the parameters.
+  /// and thread counts: common/run_identity.h), else over the parameters.
   class OutputDirectory
   {
   public:

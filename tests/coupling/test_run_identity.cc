@@ -1,10 +1,12 @@
 // A run's identity: the same physics in other folders or on other thread
 // counts is the same run; any physical entry or input changes it.
-#include "coupling/run_identity.h"
+#include "common/run_identity.h"
 
 #include <gtest/gtest.h>
 
-using cocoa::coupling::run_identity;
+#include <algorithm>
+
+using cocoa::run_identity;
 
 namespace
 {
@@ -84,4 +86,25 @@ TEST(RunIdentity, DispersionCheckpointsDoNotCount)
   EXPECT_EQ(dispersion("0", "true", "1e-9"), dispersion("30", "false", "1e-9"));
   EXPECT_EQ(dispersion("0", "true", "1e-9").find("Interval"), std::string::npos);
   EXPECT_NE(dispersion("0", "true", "1e-9"), dispersion("0", "true", "1e-10"));
+}
+
+TEST(RunIdentity, TheOneListOfNonPhysicsEntries)
+{
+  // The standalone apps (common/application.cc) and the pipeline leave out
+  // the same entries: the default of run_identity() is that list.
+  const auto &list = cocoa::non_physics_entries();
+  for (const std::string e : {"DEM/Threads", "Wave/Checkpoint/Interval",
+                              "Wave/Time stepping/Progress interval",
+                              "DEM/Output/Progress interval", "Dispersion/Checkpoint/Interval"})
+    EXPECT_NE(std::find(list.begin(), list.end(), e), list.end()) << e;
+  for (const std::string e : {"Wave/Checkpoint/Resume", "DEM/Checkpoint/Interval"})
+    EXPECT_EQ(std::find(list.begin(), list.end(), e), list.end()) << e;
+  auto wave = [](const std::string &progress, const std::string &end) {
+    return identity("set Output directory = r/wave\nsubsection Wave\n  subsection Time stepping\n"
+                    "    set End time = " + end + "\n    set Progress interval = " + progress +
+                      "\n  end\nend\n",
+                    "r");
+  };
+  EXPECT_EQ(wave("10", "3"), wave("0.5", "3"));
+  EXPECT_NE(wave("10", "3"), wave("10", "4"));
 }

@@ -31,6 +31,12 @@ set_tests_properties(wave.checkpoint PROPERTIES TIMEOUT 300)
 cocoa_script_test(NAME wave.checkpoint_implicit NP 2
   COMMAND ${COCOA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_checkpoint.py --implicit)
 set_tests_properties(wave.checkpoint_implicit PROPERTIES TIMEOUT 300)
+# A standalone run's identity is its physics: killed, rerun with another
+# checkpoint interval, it resumes and equals the uninterrupted run; with a
+# changed physical entry it is another run (common/run_identity.h).
+cocoa_script_test(NAME wave.identity NP 2
+  COMMAND ${COCOA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_identity.py)
+set_tests_properties(wave.identity PROPERTIES TIMEOUT 300)
 
 # Issue 21: the nominal case's wave snapshots (prm/dimorphos.prm's snapshot
 # interval, on a coarse mesh) open in ParaView's readers (python3-paraview)

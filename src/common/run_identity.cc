@@ -1,10 +1,24 @@
-#include "coupling/run_identity.h"
+#include "common/run_identity.h"
 
 #include <algorithm>
 #include <sstream>
 
-namespace cocoa::coupling
+namespace cocoa
 {
+  const std::vector<std::string> &
+  non_physics_entries()
+  {
+    static const std::vector<std::string> entries = {"DEM/Threads",
+                                                     "DEM/Checkpoint/At signal",
+                                                     "DEM/Output/Progress interval",
+                                                     "Wave/Checkpoint/Interval",
+                                                     "Wave/Checkpoint/At signal",
+                                                     "Wave/Time stepping/Progress interval",
+                                                     "Dispersion/Checkpoint/Interval",
+                                                     "Dispersion/Checkpoint/At signal"};
+    return entries;
+  }
+
   namespace
   {
     std::string
@@ -17,7 +31,7 @@ namespace cocoa::coupling
 
     /// @p value with a leading folder of @p folders replaced.
     std::string
-    neutral_path(const std::string &value,
+    neutral_path(const std::string                                      &value,
                  const std::vector<std::pair<std::string, std::string>> &folders)
     {
       for (const auto &[folder, placeholder] : folders)
@@ -29,9 +43,9 @@ namespace cocoa::coupling
   } // namespace
 
   std::string
-  run_identity(const std::string &                                     text,
+  run_identity(const std::string                                      &text,
                const std::vector<std::pair<std::string, std::string>> &folders,
-               const std::vector<std::string> &                        dropped)
+               const std::vector<std::string>                         &dropped)
   {
     std::istringstream       in(text);
     std::ostringstream       out;
@@ -52,8 +66,8 @@ namespace cocoa::coupling
               path = *s + "/" + path;
             if (std::find(dropped.begin(), dropped.end(), path) != dropped.end())
               continue;
-            out << line.substr(0, line.find(" = ") + 3)
-                << neutral_path(t.substr(eq + 3), folders) << "\n";
+            out << line.substr(0, line.find(" = ") + 3) << neutral_path(t.substr(eq + 3), folders)
+                << "\n";
             continue;
           }
         else if (t.rfind("# input ", 0) == 0)
@@ -65,4 +79,4 @@ namespace cocoa::coupling
       }
     return out.str();
   }
-} // namespace cocoa::coupling
+} // namespace cocoa

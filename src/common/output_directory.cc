@@ -60,6 +60,25 @@ namespace cocoa
       return name;
     }
 
+    /// True if process @p pid no longer runs: there is none of that number,
+    /// or it is a zombie (killed but not yet reaped by its parent, which
+    /// kill(pid, 0) still finds: an MPI rank killed with its mpirun stays one
+    /// for about a second, and its half-written temporary must not pass for
+    /// a live writer's).
+    bool
+    process_gone(long pid)
+    {
+      if (::kill(pid_t(pid), 0) == -1 && errno == ESRCH)
+        return true;
+      std::ifstream     stat("/proc/" + std::to_string(pid) + "/stat");
+      const std::string text((std::istreambuf_iterator<char>(stat)),
+                             std::istreambuf_iterator<char>());
+      const auto        close = text.rfind(')'); // "pid (name) state ..."
+      if (close == std::string::npos || close + 2 >= text.size())
+        return false;
+      return text[close + 2] == 'Z' || text[close + 2] == 'X';
+    }
+
     /// The temporaries NAME.tmp-HOST-PID (AtomicFile) under @p dir whose
     /// process is gone: what a kill -9 or a node failure left (no handler
     /// ran). Those of a live process, and other hosts', are kept.
@@ -91,7 +110,7 @@ namespace cocoa
             pid = std::stol(m[2].str());
           if (pid <= 0 || !it->is_regular_file(ec))
             continue;
-          if (pid != long(::getpid()) && ::kill(pid_t(pid), 0) == -1 && errno == ESRCH)
+          if (pid != long(::getpid()) && process_gone(pid))
             stale.push_back(it->path());
         }
       for (const auto &p : stale)

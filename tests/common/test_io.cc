@@ -7,6 +7,12 @@
 #include "common/surface_receivers.h"
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <iterator>
+#include <thread>
 
 #include <filesystem>
 #include <fstream>
@@ -153,4 +159,35 @@ TEST(AtomicFile, UncommittedLeavesNothing)
     std::ofstream(f.temp()) << "partial";
   }
   EXPECT_FALSE(fs::exists("atomic.txt"));
+}
+
+TEST(OutputDirectory, RemovesTheTemporaryOfAZombieAndKeepsALiveOnes)
+{
+  // A child that has exited but is not reaped (a zombie, as a killed MPI
+  // rank is until its parent reaps it) writes nothing any more: its
+  // temporary goes; that of a live process (the parent of this test) stays.
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0)
+    ::_exit(0);
+  for (int k = 0; k < 500; ++k) // until it is a zombie (at most 5 s)
+    {
+      std::ifstream stat("/proc/" + std::to_string(child) + "/stat");
+      std::string   text((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
+      if (text.find(") Z") != std::string::npos)
+        break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  std::filesystem::remove_all("zombie_dir");
+  std::filesystem::create_directories("zombie_dir");
+  const std::string dead = "zombie_dir/a.h5.tmp-" + std::to_string(child);
+  const std::string live = "zombie_dir/b.h5.tmp-" + std::to_string(::getppid());
+  std::ofstream(dead) << "half";
+  std::ofstream(live) << "half";
+  {
+    OutputDirectory o("zombie_dir", "test", "set A = 1\n", MPI_COMM_WORLD);
+  }
+  EXPECT_FALSE(std::filesystem::exists(dead));
+  EXPECT_TRUE(std::filesystem::exists(live));
+  ::waitpid(child, nullptr, 0);
 }

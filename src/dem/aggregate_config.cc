@@ -239,6 +239,7 @@ namespace cocoa::dem
     c.progress_interval  = p.positive(D + "Output/Progress interval");
     c.checkpoint_interval = p.non_negative(D + "Checkpoint/Interval");
     c.resume              = p.get_bool(D + "Checkpoint/Resume");
+    c.checkpoint_at_signal = p.get_bool(D + "Checkpoint/At signal");
 
     auto &g             = c.packing;
     g.seed              = static_cast<unsigned long>(p.get_integer(D + "Packing/Seed"));

@@ -78,6 +78,7 @@ namespace cocoa::dem
     double                snapshot_interval = 0, progress_interval = 10;
     double                checkpoint_interval = 0;
     bool                  resume = true;
+    bool                  checkpoint_at_signal = true; ///< DEM/Checkpoint/At signal
     AggregatePackingSettings packing;
     /// Hash of everything the packing depends on.
     std::string packing_hash;

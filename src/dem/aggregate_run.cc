@@ -2,6 +2,7 @@
 
 #include "common/error.h"
 #include "common/hdf5_file.h"
+#include "common/interrupt.h"
 #include "common/json.h"
 #include "common/progress.h"
 #include "common/receiver_metrics.h"
@@ -243,8 +244,9 @@ namespace cocoa::dem
 
     /// The aggregate's time loop from the simulation's step to the end:
     /// AggregateStepper with the recorders as observers, the checkpoint
-    /// writer at the checkpoint times (at the end of a gravity interval)
-    /// and the progress.
+    /// writer at the checkpoint times and at a signal, the signal stop (both
+    /// at the end of a gravity interval, the only steps a checkpoint can
+    /// hold) and the progress.
     SteppingTimes
     step_aggregate(const AggregateConfig &c, const AggregateSetup &s, OutputDirectory &out,
                    const std::string &checkpoint, Simulation &sim, SelfGravity &gravity,
@@ -264,13 +266,22 @@ namespace cocoa::dem
       loop.checkpoint(Schedule::when([&](unsigned long k) {
                         return interval_end(k) && checkpoints.due(sim.time(), sim.config().dt);
                       }),
-                      false, [&](const LoopClock &, const Simulation &sm) {
+                      c.checkpoint_at_signal && c.resume,
+                      [&](const LoopClock &, const Simulation &sm) {
                         AggregateState w;
                         rec.save(w);
                         w.done_steps = sm.step();
                         write_aggregate_checkpoint(checkpoint, out.parameter_hash(), sm, w);
                         checkpoints.passed(sm.time(), sm.config().dt);
                       });
+      // A signal only sets a flag during the stepping (the packing and the
+      // results end at once); it is polled at the ends of the intervals.
+      const InterruptPolling polling;
+      loop.interrupt([&] { return interval_end(sim.step()) ? interrupt_signal() : 0; },
+                     [&](int, const LoopClock &) {
+                       stop_at_signal(sim, "the DEM aggregate", checkpoint,
+                                      c.checkpoint_at_signal && c.resume);
+                     });
       Progress progress("dem", total, verbose, c.progress_interval, start);
       loop.progress(
         progress,

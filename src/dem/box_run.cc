@@ -28,24 +28,6 @@ namespace cocoa::dem
 {
   namespace
   {
-    /// At a signal (after the loop wrote the checkpoint, if DEM/Checkpoint/At
-    /// signal and Resume allow it): throw Interrupted saying where the run
-    /// stopped and how to go on.
-    void
-    stop_at_signal(const Simulation &s, const std::string &checkpoint, const BoxConfig &c)
-    {
-      std::string what = "the DEM box stopped after step " + std::to_string(s.step()) +
-                         " (t = " + std::to_string(s.time()) + " s); ";
-      if (c.checkpoint_at_signal && c.resume)
-        what += "checkpoint written to " + checkpoint + ": rerun the same command to continue";
-      else
-        what += "no checkpoint written at the signal (DEM/Checkpoint/At signal = false): a "
-                "rerun continues from the last periodic checkpoint, if any";
-      throw_if_interrupted(what);
-    }
-  } // namespace
-  namespace
-  {
     /// 99th percentile of z + r of the grains that are not glued [m].
     double
     bed_surface(const Particles &p)
@@ -203,8 +185,9 @@ namespace cocoa::dem
       };
       loop.checkpoint(Schedule::every(steps_of(c.checkpoint_interval, dt)),
                       c.checkpoint_at_signal && c.resume, write);
-      loop.interrupt(interrupt_signal,
-                     [&](int, const LoopClock &) { stop_at_signal(sim, checkpoint, c); });
+      loop.interrupt(interrupt_signal, [&](int, const LoopClock &) {
+        stop_at_signal(sim, "the DEM box", checkpoint, c.checkpoint_at_signal && c.resume);
+      });
       Progress progress("dem", total, verbose, c.output.progress_interval, start_step);
       loop.progress(
         progress,

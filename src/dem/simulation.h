@@ -138,6 +138,8 @@ namespace cocoa::dem
     void
     set_step(double dt)
     {
+      if (dt == settings.dt)
+        return; // (the origin recomputed would move the clock at round-off)
       start_time  = time() - static_cast<double>(step_) * dt;
       settings.dt = dt;
     }

@@ -95,3 +95,10 @@ cocoa_script_test(NAME dem.resolution_study NP 2 LABELS long
 # Issue 15, item 3: the struct defaults of the box and aggregate settings are
 # the declared defaults of their entries.
 cocoa_unit_test(NAME dem_declared_defaults SOURCES test_declared_defaults.cc LIBS cocoa_dem)
+
+# Issue 20, item 2: the aggregate at SIGTERM (after its first periodic
+# checkpoint) writes a checkpoint, exits 143 naming it, leaves no temporary;
+# the same command completes bit for bit like an uninterrupted run (about
+# 15 s).
+cocoa_script_test(NAME dem.aggregate_signal
+  COMMAND ${COCOA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_aggregate_signal.py)

@@ -29,6 +29,8 @@ import time
 import h5py
 import numpy as np
 
+import dem_harness as h
+
 BIN = os.environ["COCOA_BIN"]
 SRC = os.environ["COCOA_SOURCE"]
 PRM = os.path.join(SRC, "tests/dem/prm/tiny_aggregate.prm")
@@ -36,28 +38,15 @@ READER = sys.argv[1]
 WORK = os.path.abspath("aggregate")
 R, M = 84.0, 4.83e9
 R_MIN = 5.0
-ok = True
-
-
-def check(cond, what):
-    global ok
-    print(("ok: " if cond else "FAIL: ") + what)
-    ok &= bool(cond)
+check = h.check
 
 
 def command(out, *sets):
-    args = [os.path.join(BIN, "cocoa-dem"), PRM, "--set", f"Output directory={out}"]
-    for s in sets:
-        args += ["--set", s]
-    return args
+    return h.command(PRM, out, *sets)
 
 
 def run(out, *sets):
-    r = subprocess.run(command(out, *sets), capture_output=True, text=True)
-    if r.returncode != 0:
-        print(r.stdout[-3000:], r.stderr[-3000:])
-        sys.exit(f"cocoa-dem failed for {out}")
-    return r.stdout
+    return h.run(PRM, out, *sets)
 
 
 def read_csv(path):
@@ -214,4 +203,4 @@ else:
     run(killed, packing, ck)
     identical(full, killed, ["surface_history.h5", "final_state.h5", "cross_section.h5"],
               "restarted vs uninterrupted")
-sys.exit(0 if ok else 1)
+sys.exit(0 if h.ok else 1)

@@ -28,33 +28,21 @@ import time
 import h5py
 import numpy as np
 
-BIN = os.environ["COCOA_BIN"]
+import dem_harness as h
+
 SRC = os.environ["COCOA_SOURCE"]
 PRM = os.path.join(SRC, "tests/dem/prm/tiny_aggregate.prm")
 WORK = os.path.abspath("aggregate_signal")
 RTOL = 1e-9
-ok = True
-
-
-def check(cond, what):
-    global ok
-    print(("ok: " if cond else "FAIL: ") + what)
-    ok &= bool(cond)
+check = h.check
 
 
 def command(out, *sets):
-    args = [os.path.join(BIN, "cocoa-dem"), PRM, "--set", f"Output directory={out}"]
-    for s in sets:
-        args += ["--set", s]
-    return args
+    return h.command(PRM, out, *sets)
 
 
 def run(out, *sets):
-    r = subprocess.run(command(out, *sets), capture_output=True, text=True)
-    if r.returncode != 0:
-        print(r.stdout[-3000:], r.stderr[-3000:])
-        sys.exit(f"cocoa-dem failed for {out}")
-    return r.stdout
+    return h.run(PRM, out, *sets)
 
 
 shutil.rmtree(WORK, ignore_errors=True)
@@ -122,4 +110,4 @@ if identical:
 else:
     check(worst <= RTOL, f"resumed after the signal vs uninterrupted: within {worst:.3e} <= {RTOL:g} "
           "relative (the neighbour-list rebuild at the signal's checkpoint)")
-sys.exit(0 if ok else 1)
+sys.exit(0 if h.ok else 1)

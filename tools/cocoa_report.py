@@ -416,7 +416,10 @@ def figure_list(run):
 
 
 APPROXIMATIONS = [
-    "Wave: linear (visco)elastic continuum of the .prm's material; the impact is the synthetic projectile of PHYSICS.md section 2.",
+    "Wave: small-strain continuum with the .prm's rheology (the nominal: Drucker-Prager elastoplasticity with constant Q = 10, chosen as the "
+    "rheology whose peak radial velocities agree best with the DEM aggregate's, doc/wave.md); the impact is the synthetic projectile of "
+    "PHYSICS.md section 2 in contact with the surface. The elastoplastic far field is not mesh-converged: from 6 m to 4.25 m elements the "
+    "peak radial velocities at 30-180 deg fall by about 30 % (doc/wave.md, refinement study of the elastoplastic nominal).",
     "wave -> dem: a bin's floor motion is the pointwise median of the radial velocity over its ring's receivers near the surface; "
     "its displacement is that velocity integrated; only the main pulse (between quiet stretches) is fed to the DEM, tapered to rest at both ends.",
     "DEM: the nominal box is reduced (larger grains, a softer contact law than the regolith's Y = 1e10 Pa) so that it can follow a pulse of "

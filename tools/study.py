@@ -167,8 +167,11 @@ def main():
         ax[1].semilogy(theta, np.clip(tables[n]["median_peak_ar_m_s2"], 1e-9, None), label=f"{n} ({v})")
     if order_cols:
         for j, m in enumerate(["median_peak_vr_m_s", "median_peak_ar_m_s2"]):
-            ext = [r[-1] for r in rows if r[1] == m]
-            ax[j].semilogy(theta, np.clip(ext, 1e-9, None), "k--", label="Richardson extrapolation")
+            # a peak is positive: a non-positive extrapolation (differences that grow
+            # under refinement) is no estimate and is not drawn
+            ext = np.array([r[-1] for r in rows if r[1] == m], float)
+            ext[~(ext > 0)] = np.nan
+            ax[j].semilogy(theta, ext, "k--", label="Richardson extrapolation (where positive)")
     sysj = cp.read_json(os.path.join(out, names[0], "system.json"))
     ax[0].axhline(sysj["escape_speed_m_s"], color="C3", ls=":", label="escape speed")
     ax[1].axhline(sysj["surface_gravity_m_s2"], color="C3", ls=":", label="surface gravity")

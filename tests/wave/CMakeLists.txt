@@ -38,6 +38,15 @@ cocoa_script_test(NAME wave.identity NP 2
   COMMAND ${COCOA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_identity.py)
 set_tests_properties(wave.identity PROPERTIES TIMEOUT 300)
 
+# Issue 16, item 5: mesh refinement of the elastoplastic nominal (h = 8.5, 6,
+# 4.25 m, first 2 s; label long, about 25 min): energy balance, the source
+# converged to 1 %, the far field's peak v_r to 10 % (not met on 2026-12-22:
+# -30 %, doc/wave.md "Refinement study of the elastoplastic nominal").
+cocoa_script_test(NAME wave.refinement_plastic NP 2 LABELS long
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_refinement_plastic.sh ${CMAKE_SOURCE_DIR}
+          ${CMAKE_BINARY_DIR}/bin ${CMAKE_CURRENT_BINARY_DIR}/refinement_plastic)
+set_tests_properties(wave.refinement_plastic PROPERTIES TIMEOUT 7200)
+
 # Issue 21: the nominal case's wave snapshots (prm/dimorphos.prm's snapshot
 # interval, on a coarse mesh) open in ParaView's readers (python3-paraview)
 # and show the field surface_history.h5 records.

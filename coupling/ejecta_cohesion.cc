@@ -1,6 +1,7 @@
 #include "coupling/ejecta_cohesion.h"
 
 #include "common/constants.h"
+#include "common/van_der_waals.h"
 
 #include <cmath>
 #include <limits>
@@ -12,8 +13,8 @@ namespace cocoa::coupling
   {
     if (!enabled)
       return 0;
-    return hamaker * cleanliness * cleanliness * s /
-           (48 * interatomic_distance * interatomic_distance);
+    // two equal spheres: R_eff = s / 2
+    return van_der_waals_cohesion(hamaker, cleanliness, interatomic_distance, 0.5 * s);
   }
 
   double

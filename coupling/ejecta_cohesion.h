@@ -6,7 +6,9 @@
 namespace cocoa::coupling
 {
   /// Van der Waals cohesion between two grains of radius s in contact
-  /// (Scheeres et al. 2010, Icarus 210, 968, their eq. for equal spheres):
+  /// (Scheeres et al. 2010, Icarus 210, 968, their eq. for equal spheres;
+  /// cocoa::van_der_waals_cohesion, common/van_der_waals.h, shared with the
+  /// DEM's cohesive contacts):
   ///   F_c = A S^2 s / (48 Omega^2),
   /// A the Hamaker constant, Omega the interatomic distance at contact, S the
   /// cleanliness ratio (0 < S <= 1: a clean surface in vacuum S = 1; adsorbed

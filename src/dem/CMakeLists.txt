@@ -12,6 +12,7 @@ add_library(cocoa_dem STATIC
   box_run.cc
   box_stepper.cc
   checkpoint.cc
+  cohesion_settings.cc
   contact_springs.cc
   floor_table.cc
   grain_receivers.cc

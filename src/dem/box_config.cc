@@ -1,6 +1,7 @@
 #include "dem/box_config.h"
 
 #include "common/hash.h"
+#include "dem/cohesion_settings.h"
 #include "dem/floor_table.h"
 
 #include <omp.h>
@@ -101,6 +102,7 @@ namespace cocoa::dem
     declare(prm, D + "Contact/Rotation", "true", Patterns::Bool(), "-",
             "Integrate grain rotation (false: grains only translate, as codes "
             "without rotation).");
+    declare_cohesion(prm, D);
     declare(prm, D + "Walls/Young modulus", "5e9", P(0), "Pa",
             "Y of the floor, walls and lid (grain-wall contacts are Hertz with "
             "the combined modulus).");
@@ -310,6 +312,7 @@ namespace cocoa::dem
       }
     c.sim.dt   = dt > 0 ? dt : c.limit.limit;
     c.sim.skin = p.positive(D + "Neighbour search/Skin");
+    c.sim.contact.cohesion = read_cohesion(p, D, c.sim.skin);
 
     auto &k2           = c.packing;
     k2.seed            = static_cast<unsigned long>(p.get_integer(D + "Packing/Seed"));

@@ -1,6 +1,7 @@
 // The contact model chosen in the .prm, as plain numbers.
 #pragma once
 
+#include "dem/cohesion_law.h"
 #include "dem/contact_law.h"
 
 namespace cocoa::dem
@@ -26,5 +27,8 @@ namespace cocoa::dem
     double wall_poisson  = 0.3;  ///< [-]
     double wall_damping  = 0;    ///< A of grain-wall contacts [s]
     double wall_friction = 0.6;  ///< [-]
+    // Van der Waals cohesion of grain-grain and grain-wall contacts (off by
+    // default)
+    CohesionSettings cohesion;
   };
 } // namespace cocoa::dem

@@ -1,12 +1,18 @@
 // Contact forces and torques on every grain for one contact law: the pair
 // loop over the neighbour list and the grain-wall contacts. Templated on the
-// law so the inner loop has no branch on the model.
+// law and on the cohesion (dem/cohesion_law.h) so the inner loop has no
+// branch on the model.
 //
 // Tangential force (Mindlin spring with history, as LAMMPS's `mindlin`):
 // the spring s of a contact is turned into the tangent plane (keeping its
 // length), incremented by v_t dt, and F_t = -k_t s - eta_t v_t; if
 // |F_t| > mu F_n the force is cut to mu F_n and the spring set to match
-// (Coulomb sliding). Normal forces never attract (F_n >= 0).
+// (Coulomb sliding). The contact law's normal force never attracts
+// (F_n >= 0); the cohesion, if any, is added to it after that clamp: grains
+// attract across gaps below the cutoff (no tangential force there, no
+// contact counted) and over the overlap, where the Coulomb cap and the
+// rolling torque use the repulsive part F_n (which balances the attraction
+// at rest, so cohesion raises the friction a contact can hold).
 //
 // Determinism: each pair (i, j > i) is computed once, in the work units of
 // the neighbour list (four colours; the units of a colour touch disjoint
@@ -44,13 +50,16 @@ namespace cocoa::dem
     Vec3 velocity; ///< [m/s]
   };
 
-  template <class Law>
+  template <class Law, class Cohesion = NoCohesion>
   class ForceField
   {
   public:
     Law    pair_law, wall_law;
     double mu, mu_wall, tangential_damping, rolling;
     bool   rotation;
+    /// Of grain-grain and grain-wall contacts (last: without cohesion the
+    /// other members keep the offsets of a cohesionless field).
+    Cohesion cohesion;
 
     /// Zero the forces and add every contact force and torque at the
     /// current positions and velocities. @p walls has Domain::n_walls()
@@ -124,10 +133,10 @@ namespace cocoa::dem
     return ft;
   }
 
-  template <class Law>
+  template <class Law, class Cohesion>
   template <bool Rot, bool Periodic, bool Rolling>
   void
-  ForceField<Law>::pairs(Particles &p, NeighbourList &nl, const Domain &d,
+  ForceField<Law, Cohesion>::pairs(Particles &p, NeighbourList &nl, const Domain &d,
                          double dt, std::size_t b, std::size_t e) const
   {
     // Three loops over chunks of the unit's pairs, in list order: the
@@ -176,7 +185,14 @@ namespace cocoa::dem
             cy[k]    = dy;
             cz[k]    = dz;
             cr2[k]   = r2;
-            touch[k] = r2 < rs * rs;
+            if constexpr (Cohesion::enabled)
+              {
+                // in contact, or attracting across a gap
+                const double rc = rs + cohesion.cutoff;
+                touch[k]        = r2 < rc * rc;
+              }
+            else
+              touch[k] = r2 < rs * rs;
           }
         // the pairs in contact, compacted; the spring of the others is zero
         unsigned int m = 0;
@@ -200,6 +216,17 @@ namespace cocoa::dem
             const Vec3   n{dx * inv_r, dy * inv_r, dz * inv_r};
             const double delta = rs - r;
             const double R     = ri * rj * (r * inv);
+            if constexpr (Cohesion::enabled)
+              if (!(delta > 0))
+                {
+                  // a gap: the attraction only, no spring, not a contact
+                  hist[s]         = Vec3{};
+                  const double fa = cohesion.gap_force(-delta, R);
+                  const Vec3   Fa{fa * n.x, fa * n.y, fa * n.z};
+                  f[i] -= Fa;
+                  f[j] += Fa;
+                  continue;
+                }
             double meff = 0;
             if constexpr (Law::uses_mass)
               meff = mass[i] * mass[j] / (mass[i] + mass[j]);
@@ -218,7 +245,10 @@ namespace cocoa::dem
             const Vec3 ft = tangential_force(hist[s], n, vt, nr.kt,
                                              tangential_damping * nr.eta_n, fn,
                                              mu, dt);
-            const Vec3 F{fn * n.x + ft.x, fn * n.y + ft.y, fn * n.z + ft.z};
+            double fnet = fn;
+            if constexpr (Cohesion::enabled)
+              fnet -= cohesion.contact_force(R);
+            const Vec3 F{fnet * n.x + ft.x, fnet * n.y + ft.y, fnet * n.z + ft.z};
             f[i] += F;
             f[j] -= F;
             if constexpr (Rot)
@@ -244,10 +274,10 @@ namespace cocoa::dem
       }
   }
 
-  template <class Law>
+  template <class Law, class Cohesion>
   template <bool Rot>
   inline __attribute__((always_inline)) void
-  ForceField<Law>::wall_contact(Particles &p, std::size_t i, const Wall *walls,
+  ForceField<Law, Cohesion>::wall_contact(Particles &p, std::size_t i, const Wall *walls,
                                 unsigned int n_walls, double dt) const
   {
     // Scalars, not a copy of the struct: a 32-byte copy read back in 8-byte
@@ -264,6 +294,8 @@ namespace cocoa::dem
         if (delta <= 0)
           {
             h = Vec3{};
+            if constexpr (Cohesion::enabled)
+              p.f[i] -= cohesion.gap_force(-delta, ri) * wl.normal;
             continue;
           }
         const Vec3 &n  = wl.normal;
@@ -277,16 +309,19 @@ namespace cocoa::dem
         const Vec3 ft = tangential_force(h, n, vt, nr.kt,
                                          tangential_damping * nr.eta_n, fn,
                                          mu_wall, dt);
-        p.f[i] += fn * n + ft;
+        double fnet = fn;
+        if constexpr (Cohesion::enabled)
+          fnet -= cohesion.contact_force(ri); // a sphere on a plane: R_eff = r
+        p.f[i] += fnet * n + ft;
         if constexpr (Rot)
           p.t[i] -= ri * cross(n, ft);
         ++p.contacts[i];
       }
   }
 
-  template <class Law>
+  template <class Law, class Cohesion>
   void
-  ForceField<Law>::add_pair_forces(Particles &p, NeighbourList &nl,
+  ForceField<Law, Cohesion>::add_pair_forces(Particles &p, NeighbourList &nl,
                                    const Domain &d, double dt, int nt,
                                    int id) const
   {
@@ -341,9 +376,9 @@ namespace cocoa::dem
       run(F{}, F{}, F{});
   }
 
-  template <class Law>
+  template <class Law, class Cohesion>
   void
-  ForceField<Law>::compute(Particles &p, NeighbourList &nl, const Domain &d,
+  ForceField<Law, Cohesion>::compute(Particles &p, NeighbourList &nl, const Domain &d,
                            const Wall *walls, double dt) const
   {
     const long         n  = static_cast<long>(p.size());

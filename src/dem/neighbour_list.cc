@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <string>
 
 namespace cocoa::dem
 {
@@ -16,11 +17,23 @@ namespace cocoa::dem
   {}
 
   bool
+  NeighbourList::set_reach(double gap)
+  {
+    if (!(gap >= 0 && gap < skin_))
+      throw InputError("A cohesion cutoff gap of " + std::to_string(gap) +
+                       " m needs a neighbour-list skin larger than it (skin " +
+                       std::to_string(skin_) + " m).");
+    const bool changed = gap != reach_;
+    reach_             = gap;
+    return changed;
+  }
+
+  bool
   NeighbourList::needs_rebuild(const Particles &p) const
   {
     if (x_at_build.size() != p.size())
       return true;
-    const double limit2 = 0.25 * skin_ * skin_;
+    const double limit2 = move_limit2();
     const auto   n      = static_cast<long>(p.size());
     int          moved  = 0;
 #pragma omp parallel for reduction(| : moved) schedule(static)

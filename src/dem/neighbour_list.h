@@ -3,8 +3,9 @@
 // At each build the grains are sorted by cell (z-major order), which keeps
 // neighbours close in memory, and a half list (each pair once, j > i) of the
 // pairs closer than r_i + r_j + skin is built in CSR form. The list is
-// rebuilt only when some grain has moved more than skin / 2 since the last
-// build. The tangential springs of the contacts are stored per pair and
+// rebuilt only when some grain has moved more than (skin - reach) / 2 since
+// the last build, so that it holds every pair closer than r_i + r_j + reach
+// (reach: the cutoff gap of the cohesion, 0 without). The tangential springs of the contacts are stored per pair and
 // carried over from one list to the next by grain number (ContactSprings,
 // contact_springs.h).
 //
@@ -30,7 +31,22 @@ namespace cocoa::dem
     /// @p skin [m]; @p max_radius [m] of any grain (sets the cell size).
     NeighbourList(double skin, double max_radius);
 
-    /// True when a grain moved more than skin/2 since the last build.
+    /// Attraction across gaps up to @p gap [m] (0 <= gap < skin): the list
+    /// must hold those pairs, so it is rebuilt when a grain moved
+    /// (skin - gap) / 2. Returns whether the reach changed (the current
+    /// list may then miss pairs: rebuild it).
+    bool
+    set_reach(double gap);
+    /// The square of the displacement since the last build that asks for a
+    /// new build, ((skin - reach) / 2)^2 [m^2].
+    double
+    move_limit2() const
+    {
+      const double m = skin_ - reach_;
+      return 0.25 * m * m;
+    }
+
+    /// True when a grain moved more than (skin - reach)/2 since the last build.
     bool
     needs_rebuild(const Particles &p) const;
 
@@ -97,6 +113,7 @@ namespace cocoa::dem
 
   private:
     double skin_;
+    double reach_ = 0;
     double cell_;
     std::vector<Vec3> x_at_build;
     unsigned long     builds = 0;

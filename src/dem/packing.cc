@@ -89,8 +89,12 @@ namespace cocoa::dem
     const double m_mean = m_sum / g.count, r_mean = r_sum / g.count;
     auto         floor  = std::make_shared<Sin2Pulse>(0.0, 1.0, 0.0, false);
 
-    // Deposition: soft, strongly damped, under a larger gravity.
+    // Deposition: soft, strongly damped, under a larger gravity. Every
+    // phase is cohesionless: one packing serves runs with and without
+    // cohesion (its hash leaves the cohesion entries out), which then acts
+    // from the run's first step.
     SimulationSettings dep = c.sim;
+    dep.contact.cohesion   = CohesionSettings{};
     dep.contact.young *= c.packing.stiffness_factor;
     dep.contact.wall_young *= c.packing.stiffness_factor;
     dep.contact.normal_stiffness *= c.packing.stiffness_factor;
@@ -130,6 +134,7 @@ namespace cocoa::dem
 
     // Relaxation with the real law and gravity.
     SimulationSettings rel = c.sim;
+    rel.contact.cohesion   = CohesionSettings{};
     rel.drag               = c.packing.relax_drag;
     rel.ballistic_height   = std::numeric_limits<double>::infinity();
     rel.dt = time_step_limit(rel.contact, g.r_min, g.density, c.packing_v_max, c.safety,

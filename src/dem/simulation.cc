@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <exception>
+#include <type_traits>
 
 namespace cocoa::dem
 {
@@ -64,32 +65,41 @@ namespace cocoa::dem
   Simulation::make_field()
   {
     const ContactSettings &c = settings.contact;
-    auto                   fill = [&](auto &ff) {
-      ff.mu                 = c.friction;
-      ff.mu_wall            = c.wall_friction;
-      ff.tangential_damping = c.tangential_damping;
-      ff.rolling            = c.rolling_friction;
-      ff.rotation           = c.rotation;
+    // The list must hold the pairs within the cohesion's cutoff.
+    if (list.set_reach(c.cohesion.reach()))
+      rebuild_requested = true;
+    // A field of law pair @p pl, wall @p wl, with or without cohesion.
+    auto install = [&](const auto &pl, const auto &wl) {
+      auto fill = [&](auto ff) {
+        ff.pair_law           = pl;
+        ff.wall_law           = wl;
+        ff.mu                 = c.friction;
+        ff.mu_wall            = c.wall_friction;
+        ff.tangential_damping = c.tangential_damping;
+        ff.rolling            = c.rolling_friction;
+        ff.rotation           = c.rotation;
+        return ff;
+      };
+      using Law = std::decay_t<decltype(pl)>;
+      if (c.cohesion.enabled)
+        {
+          ForceField<Law, VanDerWaalsCohesion> ff;
+          ff.cohesion = VanDerWaalsCohesion::from_settings(c.cohesion);
+          field       = fill(ff);
+        }
+      else
+        field = fill(ForceField<Law>{});
     };
     if (c.law == ContactLawType::hertz_viscoelastic)
-      {
-        ForceField<HertzViscoelastic> ff;
-        ff.pair_law = HertzViscoelastic::from_materials(c.young, c.poisson,
-                                                        c.young, c.poisson,
-                                                        c.damping);
-        ff.wall_law = HertzViscoelastic::from_materials(
-          c.young, c.poisson, c.wall_young, c.wall_poisson, c.wall_damping);
-        fill(ff);
-        field = ff;
-      }
+      install(HertzViscoelastic::from_materials(c.young, c.poisson, c.young, c.poisson,
+                                                c.damping),
+              HertzViscoelastic::from_materials(c.young, c.poisson, c.wall_young,
+                                                c.wall_poisson, c.wall_damping));
     else
       {
-        ForceField<LinearSpringDashpot> ff;
-        ff.pair_law = LinearSpringDashpot::from_restitution(
+        const auto law = LinearSpringDashpot::from_restitution(
           c.normal_stiffness, c.restitution, c.stiffness_ratio);
-        ff.wall_law = ff.pair_law;
-        fill(ff);
-        field = ff;
+        install(law, law);
       }
   }
 
@@ -210,7 +220,7 @@ namespace cocoa::dem
     const double       drag = settings.drag;
     const bool         rot  = settings.contact.rotation;
     const unsigned int nw   = settings.domain.n_walls();
-    const double       lim2 = 0.25 * list.skin() * list.skin();
+    const double       lim2 = list.move_limit2();
     const std::vector<Vec3> &ref = list.reference();
     int                      moved = 0;
     for (long i = b; i < e; ++i)
@@ -447,6 +457,7 @@ namespace cocoa::dem
         }
       return 0.5 * c.normal_stiffness * delta * delta;
     };
+    const auto cohesion = VanDerWaalsCohesion::from_settings(c.cohesion);
     const Domain &d = settings.domain;
     for (std::size_t i = 0; i + 1 < list.begin.size(); ++i)
       for (std::uint32_t s = list.begin[i]; s < list.begin[i + 1]; ++s)
@@ -463,6 +474,8 @@ namespace cocoa::dem
           const double delta = a.r + b.r - std::sqrt(dx * dx + dy * dy + dz * dz);
           if (delta > 0)
             e += pair_energy(delta, a.r * b.r / (a.r + b.r), 0);
+          if (c.cohesion.enabled)
+            e += cohesion.energy(delta, a.r * b.r / (a.r + b.r));
         }
     for (std::size_t i = 0; i < p.size(); ++i)
       if (p.state[i] == GrainState::free)
@@ -473,6 +486,8 @@ namespace cocoa::dem
                                (p.xr[i].z - wl.point.z) * wl.normal.z;
             if (p.xr[i].r > gap)
               e += pair_energy(p.xr[i].r - gap, p.xr[i].r, 1);
+            if (c.cohesion.enabled)
+              e += cohesion.energy(p.xr[i].r - gap, p.xr[i].r);
           }
     return e;
   }

@@ -147,8 +147,10 @@ namespace cocoa::dem
     /// from deposition to relaxation); takes effect at the next step.
     void
     reconfigure(const SimulationSettings &s);
-    /// Elastic energy stored in the contacts [J] (Hertz or linear springs,
-    /// normal part only; tests of energy conservation).
+    /// Potential energy of the contacts [J]: the elastic energy (Hertz or
+    /// linear springs, normal part only) plus, with cohesion, the cohesive
+    /// potential of the pairs and grain-wall gaps within its cutoff (<= 0);
+    /// tests of energy conservation.
     double
     contact_energy() const;
     /// Gravitational potential energy of the grains that are not glued [J].
@@ -160,7 +162,9 @@ namespace cocoa::dem
     SimulationSettings                 settings;
     std::shared_ptr<const FloorMotion> floor;
     NeighbourList                      list;
-    std::variant<ForceField<HertzViscoelastic>, ForceField<LinearSpringDashpot>>
+    std::variant<ForceField<HertzViscoelastic>, ForceField<LinearSpringDashpot>,
+                 ForceField<HertzViscoelastic, VanDerWaalsCohesion>,
+                 ForceField<LinearSpringDashpot, VanDerWaalsCohesion>>
                   field;
     double        start_time;
     unsigned long start_step, step_;

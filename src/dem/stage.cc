@@ -6,6 +6,7 @@
 #include "dem/aggregate_run.h"
 #include "dem/box_config.h"
 #include "dem/box_run.h"
+#include "dem/cohesion_settings.h"
 
 #include <chrono>
 #include <exception>
@@ -90,13 +91,17 @@ namespace cocoa::dem
     auto aggregate = [](const Parameters &p) { return p.get("DEM/Mode") == "aggregate"; };
     s.check = [aggregate](const Parameters &p, const System &system) {
       if (aggregate(p))
-        (void)read_aggregate(p, system);
+        {
+          refuse_cohesion(p, "DEM/", "the aggregate");
+          (void)read_aggregate(p, system);
+        }
       else
         (void)read_box(p);
     };
     s.run = [aggregate](RunContext &ctx) {
       if (aggregate(ctx.parameters))
         {
+          refuse_cohesion(ctx.parameters, "DEM/", "the aggregate");
           const AggregateConfig c = read_aggregate(ctx.parameters, ctx.system);
           on_rank_zero(ctx.comm,
                        [&] { run_aggregate(c, ctx.system, ctx.output, ctx.verbose); });

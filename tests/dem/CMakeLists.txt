@@ -3,6 +3,9 @@ cocoa_unit_test(NAME dem_collision SOURCES test_collision.cc LIBS cocoa_dem)
 cocoa_unit_test(NAME dem_energy SOURCES test_energy.cc LIBS cocoa_dem)
 cocoa_unit_test(NAME dem_floor SOURCES test_floor.cc LIBS cocoa_dem)
 cocoa_unit_test(NAME dem_friction SOURCES test_friction.cc LIBS cocoa_dem)
+# Issue 19, item 2: van der Waals cohesion of the contacts (the kernel, two
+# grains, a grain on a floor pulled away, the entries).
+cocoa_unit_test(NAME dem_cohesion SOURCES test_cohesion.cc LIBS cocoa_dem)
 # The threaded pair loop's work units: complete and conflict-free.
 cocoa_unit_test(NAME dem_work_units SOURCES test_work_units.cc LIBS cocoa_dem)
 # Verification 5: same results for 1 and 2 threads; restart equals an
@@ -37,6 +40,10 @@ cocoa_error_test(NAME dem.input.table_order
 cocoa_error_test(NAME dem.input.restitution
   REGEX "--set 'DEM/Contact/Restitution coefficient=0\\.1'.*does not match.*Double 0\\.14\\.\\.\\.1 "
   COMMAND ${CMAKE_BINARY_DIR}/bin/cocoa-dem --validate ${_tiny} --set "DEM/Contact/Restitution coefficient=0.1")
+cocoa_error_test(NAME dem.input.cohesion_cutoff
+  REGEX "Entry 'DEM/Contact/Cohesion/Cutoff gap' = '1e-3'.*exceeds half of 'DEM/Neighbour search/Skin' = 0\\.0001 m"
+  COMMAND ${CMAKE_BINARY_DIR}/bin/cocoa-dem --validate ${_tiny}
+          --set "DEM/Contact/Cohesion/Model=van der Waals" --set "DEM/Contact/Cohesion/Cutoff gap=1e-3")
 cocoa_error_test(NAME dem.input.unknown_law
   REGEX "Law"
   COMMAND ${CMAKE_BINARY_DIR}/bin/cocoa-dem --validate ${_tiny} --set "DEM/Contact/Law=hooke")
@@ -74,6 +81,9 @@ cocoa_error_test(NAME dem.input.aggregate_target_speed
 cocoa_error_test(NAME dem.input.aggregate_step
   REGEX "Entry 'DEM/Aggregate/Time/Impact phase time step' = '1'.*impact-phase step 1 s exceeds its stability limit"
   COMMAND ${CMAKE_BINARY_DIR}/bin/cocoa-dem --validate ${_agg} --set "DEM/Aggregate/Time/Impact phase time step=1")
+cocoa_error_test(NAME dem.input.aggregate_cohesion
+  REGEX "Entry 'DEM/Contact/Cohesion/Model' = 'van der Waals'.*the aggregate has no cohesion"
+  COMMAND ${CMAKE_BINARY_DIR}/bin/cocoa-dem --validate ${_agg} --set "DEM/Contact/Cohesion/Model=van der Waals")
 cocoa_error_test(NAME dem.input.aggregate_grains
   REGEX "Entry 'DEM/Grains/Maximum radius' = '20'.*at most a fifth"
   COMMAND ${CMAKE_BINARY_DIR}/bin/cocoa-dem --validate ${_agg} --set "DEM/Grains/Maximum radius=20")

@@ -245,6 +245,13 @@ namespace cocoa::wave
     d("Output/Snapshot subdivisions", "2", Integer(0, 8), "-",
       "Patch subdivisions per cell in snapshots (curved cells); 0 = the degree "
       "(larger files: a degree-4 snapshot of the nominal mesh is ~75 MB).");
+    d("Output/Energy interval", "0", Double(0), "s",
+      "Simulated time between energy budgets (rows of energy.csv, with the "
+      "NaN, blow-up and plastic-state checks; the last step always has one); "
+      "0 = at every receiver sample. The dissipated energies and the source "
+      "work are accumulated at every step whatever this is, so that every row "
+      "closes; only the pass over the vectors for the kinetic and stored "
+      "energy (about 20 % of an elastic step) is skipped between rows.");
   }
 
   namespace
@@ -511,6 +518,7 @@ namespace cocoa::wave
     s.output.snapshot_interval = p.get_double("Wave/Output/Snapshot interval");
     s.output.snapshot_subdivisions =
       p.get_integer("Wave/Output/Snapshot subdivisions");
+    s.output.energy_interval = p.get_double("Wave/Output/Energy interval");
     return s;
   }
 } // namespace cocoa::wave

@@ -115,6 +115,9 @@ namespace cocoa::wave
   {
     double   snapshot_interval = 0.5; ///< [s]; 0 = no snapshots
     unsigned snapshot_subdivisions = 0; ///< 0 = element degree
+    /// Simulated time between energy budgets (energy.csv rows) [s]; 0 = at
+    /// every receiver sample.
+    double energy_interval = 0;
   };
 
   struct ImplicitSettings

@@ -1122,22 +1122,30 @@ namespace cocoa::wave
     reference_energy = body_work = 0;
 
     // The stepper, and the steps with an energy budget and an energy.csv row:
-    // the leapfrog's at the caller's observer, the receivers' samples and the
-    // last step; Newmark's after every step, a row at the samples.
+    // the leapfrog's at the caller's observer, the rows (at the receivers'
+    // samples, or every Energy interval) and the last step; Newmark's after
+    // every step, a row at the samples or every Energy interval. (The
+    // dissipation and the source work are summed at every step: a budget at
+    // any step closes.)
     const unsigned sample = s.receivers.sample_every, every = observe_every;
     const bool     obs    = static_cast<bool>(observer), with_out = out != nullptr;
+    const bool     by_interval = s.output.energy_interval > 0;
+    const Schedule at_interval = Schedule::interval(s.output.energy_interval, dt);
     std::unique_ptr<Stepper<WaveState>> stepper;
     Schedule                            energy, rows;
     if (s.scheme == "implicit")
       {
         stepper = std::make_unique<Implicit>(*this, verbose && out);
         energy  = Schedule::every(1);
-        rows    = Schedule::every(sample);
+        rows    = by_interval ? at_interval : Schedule::every(sample);
       }
     else
       {
+        const auto row_due = [=](unsigned long k) {
+          return by_interval ? at_interval.due(k) : (k - 1) % sample == 0;
+        };
         energy = Schedule::when([=](unsigned long k) {
-                   return (obs && k % every == 0) || (with_out && (k - 1) % sample == 0);
+                   return (obs && k % every == 0) || (with_out && row_due(k));
                  }).or_at(n_steps);
         rows    = energy;
         stepper = std::make_unique<Leapfrog>(*this, energy);

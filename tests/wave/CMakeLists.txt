@@ -120,6 +120,10 @@ cocoa_script_test(NAME wave.study NP 2
 cocoa_unit_test(NAME plasticity SOURCES test_plasticity.cc LIBS cocoa_wave cocoa_common)
 cocoa_wave_test(plastic_waves test_plastic_waves.cc 1)
 cocoa_wave_test(energy_budget test_energy_budget.cc 2)
+# The energy budget every Wave/Output/Energy interval: every row closes and
+# equals the row of a budget at every step; the records unchanged.
+cocoa_script_test(NAME wave.energy_interval NP 2
+  COMMAND ${COCOA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_energy_interval.py)
 cocoa_error_test(NAME wave.input.friction_angle
   REGEX "Entry 'Wave/Material/Plasticity/Friction angle' = '95' \\(--set override.*friction angle must lie in \\(0, 90\\)"
   COMMAND ${_w} --validate ${_nominal} --set "Wave/Material/Plasticity/Friction angle=95")

@@ -152,13 +152,26 @@ namespace cocoa::wave
   PointEvaluator::evaluate(const VectorType &                  u,
                            std::vector<std::array<double, 3>> &out) const
   {
+    const auto *layout = u.get_partitioner().get();
+    if (layout != local_layout)
+      {
+        local_dofs.resize(stencils.size());
+        for (unsigned i = 0; i < stencils.size(); ++i)
+          {
+            local_dofs[i].clear();
+            for (const auto dof : stencils[i].dofs)
+              local_dofs[i].push_back(layout->global_to_local(dof));
+          }
+        local_layout = layout;
+      }
     out.resize(stencils.size());
     for (unsigned i = 0; i < stencils.size(); ++i)
       {
-        std::array<double, 3> v = {{0, 0, 0}};
-        const auto &          s = stencils[i];
+        std::array<double, 3> v   = {{0, 0, 0}};
+        const auto &          s   = stencils[i];
+        const unsigned       *dof = local_dofs[i].data();
         for (unsigned j = 0; j < s.dofs.size(); ++j)
-          v[s.components[j]] += s.weights[j] * u(s.dofs[j]);
+          v[s.components[j]] += s.weights[j] * u.local_element(dof[j]);
         out[i] = v;
       }
   }

@@ -72,6 +72,11 @@ namespace cocoa::wave
     };
     std::vector<unsigned> local_ids;
     std::vector<Stencil>  stencils;
+    /// The stencils' dofs as MPI-local indices of the vectors of
+    /// @p local_layout (those evaluate() was last given; kept so that each
+    /// evaluation is a plain gather, not a global-to-local search per dof).
+    mutable const dealii::Utilities::MPI::Partitioner *local_layout = nullptr;
+    mutable std::vector<std::vector<unsigned>>         local_dofs;
     std::vector<char>     found_flags;
     std::vector<double>   distances;
   };

@@ -92,6 +92,12 @@ namespace cocoa::wave
       }
 
       void
+      next_internal_force(VectorType &ku, const VectorType &u, double) const override
+      {
+        apply(ku, u);
+      }
+
+      void
       leapfrog_step(VectorType &      u,
                     VectorType &      v,
                     VectorType &      ku,
@@ -306,8 +312,24 @@ namespace cocoa::wave
                     double            dt) const override
       {
         prepare(dt);
-        this->fused_step(&InelasticOperatorImpl::local_apply_inelastic, this, u, v, ku,
+        this->fused_step(&InelasticOperatorImpl::local_apply_inelastic<true>, this, u, v, ku,
                          inv_mass, dt);
+      }
+
+      void
+      next_internal_force(VectorType &ku, const VectorType &u, double dt) const override
+      {
+        // The step's stress without storing its state; its sums put back.
+        const EnergyTally   tally = energies;
+        const unsigned long steps = steps_done;
+        const bool          want  = want_stored;
+        want_stored               = false;
+        prepare(dt);
+        this->matrix_free.cell_loop(&InelasticOperatorImpl::local_apply_inelastic<false>, this,
+                                    ku, u, true);
+        energies    = tally;
+        steps_done  = steps;
+        want_stored = want;
       }
 
       bool
@@ -618,6 +640,9 @@ namespace cocoa::wave
         return psi;
       }
 
+      /// The step's stress at each point; with @p commit its state (elastic
+      /// and plastic strain, memory variables) stored for the next step.
+      template <bool commit>
       void
       local_apply_inelastic(const MatrixFree<3, double, VA> &           data,
                             VectorType &                                dst,
@@ -685,7 +710,8 @@ namespace cocoa::wave
                     if (plastic_correction(phi, q, lanes, at, kU, mU, kE, mE, previous, Zk, Zm,
                                            s, e, ep0, dq, wq))
                       {
-                        store_sym(ep, 6 * at, ep0);
+                        if constexpr (commit)
+                          store_sym(ep, 6 * at, ep0);
                         d_pl += JxW * dq;
                         w_pre += JxW * wq;
                       }
@@ -703,19 +729,22 @@ namespace cocoa::wave
                         if (bulk.Y[l] > 0)
                           dq += (zn - Zk[l]) * (zn - Zk[l]) / ((2 * h[l] * bulk.Y[l]) * kU);
                         Zk[l] = zn;
-                        store_lanes(&zk[(at * n_mech + l) * W], zn);
+                        if constexpr (commit)
+                          store_lanes(&zk[(at * n_mech + l) * W], zn);
                         const Tensor2 zmn = Am[l] + (bm[l] * mU) * dev;
                         const Tensor2 dz  = zmn - Zm[l];
                         if (shear.Y[l] > 0)
                           dq += (dz * dz) / ((h[l] * shear.Y[l]) * mU);
                         Zm[l] = zmn;
-                        store_dev(zm, 5 * (at * n_mech + l), zmn);
+                        if constexpr (commit)
+                          store_dev(zm, 5 * (at * n_mech + l), zmn);
                       }
                     d_att += JxW * dq;
                   }
                 if (want_stored)
                   stored += JxW * free_energy(kU, mU, e, Zk, Zm);
-                store_sym(ee, 6 * at, e);
+                if constexpr (commit)
+                  store_sym(ee, 6 * at, e);
                 phi.submit_symmetric_gradient(s, q);
               }
             energies.attenuation += lane_sum(d_att, lanes);

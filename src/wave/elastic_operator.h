@@ -129,6 +129,13 @@ namespace cocoa::wave
                   const VectorType &inv_mass,
                   double            dt) const = 0;
 
+    /// ku = the internal force that the next leapfrog_step() of step size
+    /// @p dt would evaluate at @p u (for the inelastic operator: from its
+    /// history, the stress of that step), leaving every state and energy
+    /// sum as it is. The elastic operator: apply().
+    virtual void
+    next_internal_force(VectorType &ku, const VectorType &u, double dt) const = 0;
+
     /// Number of SIMD lanes over cells in the cell loop.
     virtual unsigned
     simd_width() const = 0;

@@ -788,28 +788,19 @@ namespace cocoa::wave
           I_n       = dt * F;
           bv_before = ub[1];
         });
-      else if (w.time_function && t - 0.5 * dt < w.time_function->end_time())
-        {
-          I_n = w.s.source.momentum * (w.time_function->cumulative(t + 0.5 * dt) -
-                                       w.time_function->cumulative(t - 0.5 * dt));
-          if (I_n != 0)
-            bv_before = w.patch_dots(w.v, w.v)[0];
-        }
-      const auto &load = w.load;
+      else if ((I_n = prescribed_impulse(t, dt)) != 0)
+        bv_before = w.patch_dots(w.v, w.v)[0];
       if (I_n != 0)
         {
-          for (unsigned k = 0; k < load.dofs.size(); ++k)
-            w.v.local_element(load.dofs[k]) +=
-              I_n * load.values[k] * w.inv_mass.local_element(load.dofs[k]);
+          add_impulse(I_n, w.v);
           for (unsigned d = 0; d < 3; ++d)
-            w.impulse[d] += I_n * load.total[d];
+            w.impulse[d] += I_n * w.load.total[d];
         }
       for (const auto &[F, g] : w.body_forces)
         {
           const double gn = dt * g(t);
           w.body_work += 0.5 * gn * (F * w.v); // with the velocity after the step below
-          for (unsigned i = 0; i < w.v.locally_owned_size(); ++i)
-            w.v.local_element(i) += gn * w.inv_mass.local_element(i) * F.local_element(i);
+          add_body_force(gn, F, w.v);
           w.body_work -= 0.5 * gn * (F * w.v);
         }
       timed(parts, "kernel", [&] { w.op->leapfrog_step(w.u, w.v, w.ku, w.inv_mass, dt); });
@@ -858,7 +849,58 @@ namespace cocoa::wave
       return parts;
     }
 
+    /// Into @p v_next the v_{n+1/2} that the step from @p now would give,
+    /// changing no state: the receivers' sample at the last step (t_N) needs
+    /// the v_{N+1/2} of a step N that the run does not take.
+    void
+    look_ahead(const LoopClock &now, double dt, VectorType &v_next) const
+    {
+      const double t   = now.time;
+      const double I_n = w.projectile ? dt * w.projectile->force(w.patch_dots(w.u, w.v)[0]) :
+                                        prescribed_impulse(t, dt);
+      v_next = w.v;
+      if (I_n != 0)
+        add_impulse(I_n, v_next);
+      for (const auto &[F, g] : w.body_forces)
+        add_body_force(dt * g(t), F, v_next);
+      VectorType k;
+      w.op->initialize_dof_vector(k);
+      w.op->next_internal_force(k, w.u, dt);
+      // (as the fused step updates v)
+      double *      vv = v_next.begin();
+      const double *mi = w.inv_mass.begin(), *kk = k.begin();
+      for (unsigned i = 0; i < v_next.locally_owned_size(); ++i)
+        vv[i] -= dt * mi[i] * kk[i];
+    }
+
   private:
+    /// The prescribed load's impulse P (S(t + dt/2) - S(t - dt/2)) of the
+    /// step from @p t (0 without one).
+    double
+    prescribed_impulse(double t, double dt) const
+    {
+      if (!w.time_function || !(t - 0.5 * dt < w.time_function->end_time()))
+        return 0;
+      return w.s.source.momentum * (w.time_function->cumulative(t + 0.5 * dt) -
+                                    w.time_function->cumulative(t - 0.5 * dt));
+    }
+    /// The source's impulse @p I_n on the velocity @p x.
+    void
+    add_impulse(double I_n, VectorType &x) const
+    {
+      const auto &load = w.load;
+      for (unsigned k = 0; k < load.dofs.size(); ++k)
+        x.local_element(load.dofs[k]) +=
+          I_n * load.values[k] * w.inv_mass.local_element(load.dofs[k]);
+    }
+    /// The body force @p F times @p gn (dt g(t_n)) on the velocity @p x.
+    void
+    add_body_force(double gn, const VectorType &F, VectorType &x) const
+    {
+      for (unsigned i = 0; i < x.locally_owned_size(); ++i)
+        x.local_element(i) += gn * w.inv_mass.local_element(i) * F.local_element(i);
+    }
+
     Impl &    w;
     Schedule  energy;
     WaveState st;
@@ -1186,13 +1228,29 @@ namespace cocoa::wave
     Timer timer;
     loop.run(*stepper, start);
     timer.stop();
+    const auto *leapfrog = dynamic_cast<const Leapfrog *>(stepper.get());
+    if (receivers && leapfrog && receivers->due(n_steps, dt))
+      { // the sample at t_N: u_N, v_{N-1/2} and the v_{N+1/2} of a step N
+        VectorType v_next;
+        leapfrog->look_ahead(LoopClock{n_steps, double(n_steps) * dt}, dt, v_next);
+        u.update_ghost_values_start(0);
+        v.update_ghost_values_start(1);
+        v_next.update_ghost_values_start(2);
+        u.update_ghost_values_finish();
+        v.update_ghost_values_finish();
+        v_next.update_ghost_values_finish();
+        receivers->before_step(n_steps, dt, u, v);
+        receivers->after_step(n_steps, dt, v_next);
+        u.zero_out_ghost_values();
+        v.zero_out_ghost_values();
+      }
     summary.steps     = n_steps;
     summary.wall_time = timer.wall_time();
     // (the steps of this run: a resumed run did fewer)
     summary.dof_updates_per_second =
       double(n_steps - start) * dof_handler.n_dofs() / std::max(summary.wall_time, 1e-30);
     double kernel_alone = 0; // the operator's steps
-    if (const auto *leapfrog = dynamic_cast<const Leapfrog *>(stepper.get()))
+    if (leapfrog)
       {
         summary.loop_times = leapfrog->times().all();
         kernel_alone       = leapfrog->times().of("kernel");

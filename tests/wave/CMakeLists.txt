@@ -124,6 +124,10 @@ cocoa_wave_test(energy_budget test_energy_budget.cc 2)
 # equals the row of a budget at every step; the records unchanged.
 cocoa_script_test(NAME wave.energy_interval NP 2
   COMMAND ${COCOA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_energy_interval.py)
+# The explicit record's last sample at the end time (and a cross-section
+# there), equal to a longer run's sample at that time.
+cocoa_script_test(NAME wave.record_end NP 2
+  COMMAND ${COCOA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_record_end.py)
 cocoa_error_test(NAME wave.input.friction_angle
   REGEX "Entry 'Wave/Material/Plasticity/Friction angle' = '95' \\(--set override.*friction angle must lie in \\(0, 90\\)"
   COMMAND ${_w} --validate ${_nominal} --set "Wave/Material/Plasticity/Friction angle=95")

@@ -50,6 +50,7 @@ add_library(cocoa_common STATIC
   interrupt.cc
   json.cc
   output_directory.cc
+  parameter_binding.cc
   parameters.cc
   progress.cc
   provenance.cc

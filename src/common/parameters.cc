@@ -1,6 +1,7 @@
 #include "common/parameters.h"
 
 #include "common/error.h"
+#include "common/parameter_binding.h"
 
 #include <deal.II/base/exceptions.h>
 
@@ -82,6 +83,18 @@ namespace cocoa
           const std::string &          unit,
           const std::string &          doc)
   {
+    declare_with_note(prm, path, default_value, pattern, unit, doc, "");
+  }
+
+  void
+  declare_with_note(ParameterHandler &           prm,
+                    const std::string &          path,
+                    const std::string &          default_value,
+                    const Patterns::PatternBase &pattern,
+                    const std::string &          unit,
+                    const std::string &          doc,
+                    const std::string &          note)
+  {
     if (unit.empty() || doc.empty())
       throw std::logic_error("cocoa: parameter '" + path +
                              "' is declared without a unit or a doc string");
@@ -90,12 +103,21 @@ namespace cocoa
       prm.enter_subsection(s);
     // The pattern (bounds, choices) goes into the doc string, so that
     // --print-parameters, which prints the doc strings, shows it.
-    std::string text = "[" + unit + "] " + doc;
-    if (dynamic_cast<const Patterns::Anything *>(&pattern) == nullptr)
-      text += " Values: " + pattern.description() + ".";
+    std::string       text   = "[" + unit + "] " + doc;
+    const std::string values = values_text(pattern, note);
+    if (!values.empty())
+      text += " Values: " + values + ".";
     prm.declare_entry(name, default_value, pattern, text);
     for (std::size_t i = 0; i < sections.size(); ++i)
       prm.leave_subsection();
+  }
+
+  std::string
+  values_text(const Patterns::PatternBase &pattern, const std::string &note)
+  {
+    if (dynamic_cast<const Patterns::Anything *>(&pattern) != nullptr)
+      return "";
+    return pattern.description() + note;
   }
 
   void

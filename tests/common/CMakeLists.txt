@@ -1,5 +1,7 @@
 cocoa_unit_test(NAME system SOURCES test_system.cc LIBS cocoa_common)
 cocoa_unit_test(NAME parameters SOURCES test_parameters.cc LIBS cocoa_common)
+# Issue 15, item 3: entries declared once and bound to their fields.
+cocoa_unit_test(NAME parameter_binding SOURCES test_parameter_binding.cc LIBS cocoa_common)
 cocoa_unit_test(NAME io SOURCES test_io.cc LIBS cocoa_common)
 cocoa_unit_test(NAME provenance SOURCES test_provenance.cc LIBS cocoa_common)
 cocoa_unit_test(NAME integrity SOURCES test_integrity.cc LIBS cocoa_common)

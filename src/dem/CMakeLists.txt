@@ -9,6 +9,7 @@ add_library(cocoa_dem STATIC
   aggregate_stepper.cc
   aggregate_stiffness.cc
   box_config.cc
+  shared_config.cc
   box_run.cc
   box_stepper.cc
   checkpoint.cc

@@ -9,9 +9,10 @@
 #pragma once
 
 #include "common/constants.h"
-#include "common/parameters.h"
+#include "common/parameter_binding.h"
 #include "common/system.h"
 #include "dem/contact_settings.h"
+#include "dem/shared_config.h"
 #include "dem/time_step.h"
 #include "dem/vec3.h"
 
@@ -22,63 +23,71 @@ namespace cocoa::dem
 {
   struct AggregatePackingSettings
   {
-    unsigned long seed = 1;
-    std::string   file;              ///< an existing packing to reuse, or empty
-    bool          only = false;      ///< stop after making the packing
-    double expected_fraction = 0.55; ///< packing fraction the cloud is sized for
-    double cloud_fraction    = 0.25; ///< packing fraction of the initial cloud
-    double gravity_overlap   = 0.01; ///< soft overlap under the central pressure / r_min
-    double drag              = 2e-3; ///< collapse drag [1/s]
-    double relaxation_drag   = 0.02; ///< drag of the stiffening stages [1/s]
-    double stiffening        = 10;   ///< stiffness factor between relaxation stages
-    double threshold         = 1e-3; ///< quiet: KE per grain / (m g r), collapse and stages
-    double final_threshold   = 1e-6; ///< quiet with the real law
-    double max_time          = 2e4;  ///< simulated time per phase [s]
-    double final_time        = 0.5;  ///< longest relaxation with the real law [s]
-    unsigned int gravity_steps = 10; ///< steps between gravity updates
+    unsigned long seed = shared_default::seed;
+    std::string   file;                                ///< an existing packing to reuse, or empty
+    bool          only = shared_default::packing_only; ///< stop after making the packing
+    double        expected_fraction = 0.55;            ///< packing fraction the cloud is sized for
+    double        cloud_fraction    = 0.25;            ///< packing fraction of the initial cloud
+    double        gravity_overlap   = 0.01; ///< soft overlap under the central pressure / r_min
+    double        drag              = 2e-3; ///< collapse drag [1/s]
+    double        relaxation_drag   = 0.02; ///< drag of the stiffening stages [1/s]
+    double        stiffening        = 10;   ///< stiffness factor between relaxation stages
+    double        threshold         = 1e-3; ///< quiet: KE per grain / (m g r), collapse and stages
+    double        final_threshold   = 1e-6; ///< quiet with the real law
+    double        max_time          = 2e4;  ///< simulated time per phase [s]
+    double        final_time        = 0.5;  ///< longest relaxation with the real law [s]
+    unsigned int  gravity_steps     = 10;   ///< steps between gravity updates
   };
 
+  /// The defaults of the entries shared with the box are shared_default's
+  /// (dem/shared_config.h) and ContactSettings' own; each other field is
+  /// bound to its entry in bind_aggregate.
   struct AggregateConfig
   {
-    int threads = 1;
+    int requested_threads = shared_default::threads; ///< DEM/Threads (0: all cores)
+    int threads           = 1;                       ///< in use
     // Grains
-    double r_min = 2e-4, r_max = 5e-4; ///< [m] (DEM/Grains, shared with the box)
-    bool   power_law = false;
-    double power_index = -3.5;
+    double r_min       = shared_default::r_min; ///< [m] (DEM/Grains, shared with the box)
+    double r_max       = shared_default::r_max; ///< [m]
+    bool   power_law   = shared_default::power_law;
+    double power_index = shared_default::power_index;
     // Body (System section)
     double radius = 84, mass = 4.83e9, G = constants::G;
     // Contacts: law settings; the linear law's k_n comes from the maximum
     // overlap once the grain density is known (stiffness()).
     ContactSettings contact;
-    double          max_overlap = 0.01; ///< at the projectile speed, / r_min (0: k_n as given)
-    double          target_p_speed = 0; ///< [m/s] of the packed material (0: not used)
-    double          p_speed_prefactor = 1.646; ///< C of v_p = C sqrt(k_n / (rho_g d)) [-]
-    double          mean_diameter = 0;  ///< number-mean grain diameter 2 <r> [m]
-    double          skin        = 1e-4; ///< [m]
-    double          safety = 0.2, steps_per_collision = 20, later_steps_per_collision = 10;
+    double          max_overlap    = 0.01; ///< at the projectile speed, / r_min (0: k_n as given)
+    double          target_p_speed = 0;    ///< [m/s] of the packed material (0: not used)
+    double          p_speed_prefactor         = 1.646; ///< C of v_p = C sqrt(k_n / (rho_g d)) [-]
+    double          mean_diameter             = 0;     ///< number-mean grain diameter 2 <r> [m]
+    double          skin                      = shared_default::skin; ///< [m]
+    double          safety                    = shared_default::safety;
+    double          steps_per_collision       = shared_default::steps_per_collision;
+    double          later_steps_per_collision = 10;
     // Gravity
-    double       theta = 0.5;
-    unsigned int leaf_size = 16;
+    double       theta            = 0.5;
+    unsigned int leaf_size        = 16;
     double       gravity_interval = 0.01; ///< [s] between tree evaluations in the run
     // Projectile
     Projectile projectile;
-    Vec3       impact_direction;          ///< unit vector, body frame
-    double     initial_gap = 0.01;        ///< [m]
+    Vec3       impact_direction;   ///< unit vector, body frame
+    double     initial_gap = 0.01; ///< [m]
     // Time
     double end_time = 2.5, impact_duration = 0.2;
-    double impact_dt = 0, later_dt = 0;   ///< 0: the limit
-    double later_v_max = 5;               ///< [m/s], Hertz limit of the later phase
-    double ballistic_distance = 200;      ///< [m] from the centre
+    double impact_dt = 0, later_dt = 0; ///< 0: the limit
+    double later_v_max        = 5;      ///< [m/s], Hertz limit of the later phase
+    double ballistic_distance = 200;    ///< [m] from the centre
     // Receivers and outputs
-    double                receiver_depth = 7, sample_interval = 2e-3;
-    double                rise_low = 1e-4, rise_high = 1e-3, arrival_fraction = 0.05;
-    std::vector<double>   section_times{1, 2};
-    unsigned int          section_points = 41;
-    double                section_half_width = 0; ///< 0: max(cell/2, r_max)
-    double                snapshot_interval = 0, progress_interval = 10;
-    double                checkpoint_interval = 0;
-    bool                  resume = true;
-    bool                  checkpoint_at_signal = true; ///< DEM/Checkpoint/At signal
+    double                   receiver_depth = 7, sample_interval = 2e-3;
+    double                   rise_low = 1e-4, rise_high = 1e-3, arrival_fraction = 0.05;
+    std::vector<double>      section_times{1, 2};
+    unsigned int             section_points       = 41;
+    double                   section_half_width   = 0; ///< 0: max(cell/2, r_max)
+    double                   snapshot_interval    = shared_default::snapshot_interval;
+    double                   progress_interval    = shared_default::progress_interval;
+    double                   checkpoint_interval  = shared_default::checkpoint_interval;
+    bool                     resume               = shared_default::resume;
+    bool                     checkpoint_at_signal = shared_default::checkpoint_at_signal;
     AggregatePackingSettings packing;
     /// Hash of everything the packing depends on.
     std::string packing_hash;
@@ -118,6 +127,15 @@ namespace cocoa::dem
     double
     expected_density() const;
   };
+
+  /// Bind the aggregate's own entries (DEM/Aggregate/) to their fields of
+  /// @p c.
+  void
+  bind_aggregate(ParameterBinding &b, AggregateConfig &c);
+  /// Bind the entries the aggregate shares with the box (declared by the
+  /// box) to their fields of @p c.
+  void
+  bind_aggregate_shared(ParameterBinding &b, AggregateConfig &c);
 
   /// Declare the aggregate entries (the shared ones are declared by the box).
   void

@@ -113,13 +113,4 @@ namespace cocoa::dem
     hertz_viscoelastic,
     linear_spring_dashpot
   };
-
-  /// "hertz viscoelastic" or "linear spring dashpot" (the .prm names).
-  inline ContactLawType
-  contact_law_from_name(const std::string &name)
-  {
-    return name == "linear spring dashpot" ?
-             ContactLawType::linear_spring_dashpot :
-             ContactLawType::hertz_viscoelastic;
-  }
 } // namespace cocoa::dem

@@ -88,7 +88,7 @@ namespace cocoa::dem
       declare_box(prm);
       declare_aggregate(prm);
     };
-    auto aggregate = [](const Parameters &p) { return p.get("DEM/Mode") == "aggregate"; };
+    auto aggregate = [](const Parameters &p) { return read_mode(p) == DemMode::aggregate; };
     s.check = [aggregate](const Parameters &p, const System &system) {
       if (aggregate(p))
         {

@@ -1,21 +1,27 @@
-// Issue 15, item 3: every field of the DEM's configuration structs that one
-// entry sets has, as its default, the entry's declared default. A .prm that
-// sets nothing is read (read_box, read_aggregate) and compared field by field
-// with a default-constructed struct, so a struct default that disagrees with
-// the declaration (box_config.h had deposition gravity 10 / drag 20 / maximum
-// time 1 against the declared 100 / 50 / 2) fails here.
+// Issue 15, item 3: every DEM entry is bound to one field
+// (common/parameter_binding.h), and every bound field's default is the
+// entry's declared default.
 //
-// Not compared, because no single entry sets them: the resolved thread count
-// ('Threads' = 0 means all cores), the time step and its limits, the
-// collision speed (derived from the floor and 'Maximum impact speed'), the
-// packing hash, the aggregate's mean grain diameter and impact direction, and
-// its wall law (set equal to the grain law) and its projectile (a copy of
-// System's, derived from the System entries). The engine's own structs
-// (Domain, SimulationSettings, inside BoxConfig::sim) keep the defaults the
-// unit tests build small systems with: a box of size 0 with walls, no
-// ballistic cut-off; read_box sets the box's footprint, boundaries, lid and
-// ballistic height from their entries. Their gravity, skin and contact law
-// are compared.
+// - Every DEM entry the handler holds is bound (by the box or the
+//   aggregate): an entry declared some other way, with a default of its own,
+//   fails here.
+// - A .prm that sets nothing is read (read_box, read_aggregate), and every
+//   bound field of the result equals that of a default-constructed struct
+//   (compared as the declared text, which reads back exactly): a read that
+//   overwrites a bound field, or an aggregate default of a shared entry that
+//   differs from the box's (which declares it), fails here. (box_config.h
+//   once had deposition gravity 10 / drag 20 / maximum time 1 against the
+//   declared 100 / 50 / 2.)
+// - --print-parameters shows each entry's bounds: the pattern and the strict
+//   bound a read checks ("; v > 0").
+//
+// Not bound, because no single entry sets them: the thread count in use, the
+// time step in use and its limits, the collision speed, the packing hash, the
+// aggregate's body, mean grain diameter, impact direction, wall law and
+// projectile (System's). The engine's own Domain and SimulationSettings keep
+// the defaults the unit tests build small systems with; read_box copies the
+// box's footprint, boundaries, lid and ballistic height into them.
+#include "common/parameter_binding.h"
 #include "common/parameters.h"
 #include "common/system.h"
 #include "dem/aggregate_config.h"
@@ -23,11 +29,16 @@
 
 #include <gtest/gtest.h>
 
+#include <set>
+#include <sstream>
+
 using namespace cocoa;
 using namespace cocoa::dem;
 
 namespace
 {
+  using Listing = std::map<std::string, BoundEntry>;
+
   struct Declared
   {
     ParameterHandler prm;
@@ -45,156 +56,149 @@ namespace
       return Parameters(prm, source);
     }
   };
+
+  Listing
+  listing(BoxConfig &c)
+  {
+    Listing          l;
+    ParameterBinding b(l);
+    bind_box(b, c);
+    return l;
+  }
+
+  Listing
+  listing(AggregateConfig &c)
+  {
+    Listing          l;
+    ParameterBinding b(l);
+    bind_aggregate_shared(b, c);
+    bind_aggregate(b, c);
+    return l;
+  }
+
+  std::string
+  trim(const std::string &s)
+  {
+    const auto b = s.find_first_not_of(' ');
+    return b == std::string::npos ? "" : s.substr(b, s.find_last_not_of(' ') - b + 1);
+  }
+
+  /// Each entry's path -> its doc string as --print-parameters prints it
+  /// (the wrapped comment lines above its 'set' joined again).
+  std::map<std::string, std::string>
+  printed_docs(const ParameterHandler &prm)
+  {
+    std::ostringstream os;
+    prm.print_parameters(os, ParameterHandler::PRM);
+    std::istringstream                 in(os.str());
+    std::map<std::string, std::string> docs;
+    std::vector<std::string>           sections;
+    std::string                        line, comment;
+    while (std::getline(in, line))
+      {
+        const std::string l = trim(line);
+        if (l.rfind("# ", 0) == 0)
+          comment += (comment.empty() ? "" : " ") + l.substr(2);
+        else if (l.rfind("subsection ", 0) == 0)
+          sections.push_back(trim(l.substr(11)));
+        else if (l == "end")
+          sections.pop_back();
+        else if (l.rfind("set ", 0) == 0)
+          {
+            std::string path;
+            for (const auto &s : sections)
+              path += s + "/";
+            docs[path + trim(l.substr(4, l.find('=') - 4))] = comment;
+          }
+        if (l.rfind("# ", 0) != 0)
+          comment.clear();
+      }
+    return docs;
+  }
+
+  /// Every bound field of @p read equals that of @p plain, and its declared
+  /// default (the handler's value after reading nothing) is @p plain's.
+  void
+  expect_same(const Listing &read, const Listing &plain, const Parameters &p)
+  {
+    ASSERT_EQ(read.size(), plain.size());
+    for (const auto &[path, entry] : plain)
+      {
+        EXPECT_EQ(read.at(path).value, entry.value) << path << " is changed by the read";
+        EXPECT_EQ(p.get(path), entry.value) << path << ": declared default != struct default";
+      }
+  }
 } // namespace
-
-// Field F of the struct read from the declared defaults equals the struct's
-// own default.
-#define SAME(F) EXPECT_EQ(declared.F, plain.F) << #F " differs from its declared default"
-
-void
-expect_same_contact(const ContactSettings &declared, const ContactSettings &plain, bool walls)
-{
-  SAME(law);
-  SAME(young);
-  SAME(poisson);
-  SAME(damping);
-  SAME(normal_stiffness);
-  SAME(restitution);
-  SAME(stiffness_ratio);
-  SAME(friction);
-  SAME(tangential_damping);
-  SAME(rolling_friction);
-  SAME(rotation);
-  if (walls)
-    {
-      SAME(wall_young);
-      SAME(wall_poisson);
-      SAME(wall_damping);
-      SAME(wall_friction);
-    }
-}
 
 TEST(DeclaredDefaults, Box)
 {
-  const Declared  d;
-  const BoxConfig declared = read_box(d.parameters());
-  const BoxConfig plain{};
-
-  SAME(grains.count);
-  SAME(grains.r_min);
-  SAME(grains.r_max);
-  SAME(grains.power_law);
-  SAME(grains.power_index);
-  SAME(grains.density);
-
-  SAME(sim.gravity.x);
-  SAME(sim.gravity.y);
-  SAME(sim.gravity.z);
-  SAME(sim.skin);
-  expect_same_contact(declared.sim.contact, plain.sim.contact, true);
-
-  SAME(floor.table);
-  SAME(floor.amplitude);
-  SAME(floor.half_duration);
-  SAME(floor.delay);
-  SAME(floor.return_to_rest);
-  SAME(floor.table_file);
-  SAME(floor.glued_height);
-
-  SAME(packing.seed);
-  SAME(packing.file);
-  SAME(packing.only);
-  SAME(packing.gravity);
-  SAME(packing.stiffness_factor);
-  SAME(packing.damping);
-  SAME(packing.drag);
-  SAME(packing.threshold);
-  SAME(packing.relax_drag);
-  SAME(packing.relax_threshold);
-  SAME(packing.max_time);
-
-  SAME(output.quantile_interval);
-  SAME(output.snapshot_interval);
-  SAME(output.hist_min);
-  SAME(output.hist_max);
-  SAME(output.bins);
-  SAME(output.launch_height);
-  SAME(output.progress_interval);
-
-  SAME(removal.enabled);
-  SAME(removal.check_interval);
-  SAME(removal.energy_fraction);
-
-  SAME(end_time);
-  SAME(checkpoint_interval);
-  SAME(resume);
-  SAME(checkpoint_at_signal);
-  SAME(packing_v_max);
-  SAME(safety);
-  SAME(steps_per_collision);
+  const Declared d;
+  BoxConfig      read = read_box(d.parameters());
+  BoxConfig      plain{};
+  const Listing  l = listing(plain);
+  EXPECT_GT(l.size(), 60u);
+  expect_same(listing(read), l, d.parameters());
 }
 
 TEST(DeclaredDefaults, Aggregate)
 {
+  const Declared   d;
+  const Parameters p      = d.parameters();
+  const System     system = System::from_parameters(p);
+  AggregateConfig  read   = read_aggregate(p, system);
+  AggregateConfig  plain{};
+  const Listing    l = listing(plain);
+  EXPECT_GT(l.size(), 50u);
+  expect_same(listing(read), l, p);
+}
+
+TEST(DeclaredDefaults, EveryDemEntryIsBound)
+{
   const Declared        d;
-  const Parameters      p        = d.parameters();
-  const System          system   = System::from_parameters(p);
-  const AggregateConfig declared = read_aggregate(p, system);
-  const AggregateConfig plain{};
+  BoxConfig             box{};
+  AggregateConfig       aggregate{};
+  std::set<std::string> bound;
+  for (const auto &[path, e] : listing(box))
+    bound.insert(path);
+  for (const auto &[path, e] : listing(aggregate))
+    bound.insert(path);
+  std::size_t dem = 0;
+  // Not bound yet: the cohesion entries (dem/cohesion_settings.cc), which
+  // landed with the binding.
+  for (const auto &[path, doc] : printed_docs(d.prm))
+    if (path.rfind("DEM/", 0) == 0 && path.rfind("DEM/Contact/Cohesion/", 0) != 0)
+      {
+        ++dem;
+        EXPECT_EQ(bound.count(path), 1u) << path << " is declared but bound to no field";
+      }
+  EXPECT_EQ(dem, bound.size());
+}
 
-  SAME(r_min);
-  SAME(r_max);
-  SAME(power_law);
-  SAME(power_index);
-  SAME(radius);
-  SAME(mass);
-  SAME(G);
-  expect_same_contact(declared.contact, plain.contact, false);
-  SAME(max_overlap);
-  SAME(target_p_speed);
-  SAME(p_speed_prefactor);
-  SAME(skin);
-  SAME(safety);
-  SAME(steps_per_collision);
-  SAME(later_steps_per_collision);
-
-  SAME(theta);
-  SAME(leaf_size);
-  SAME(gravity_interval);
-  SAME(initial_gap);
-
-  SAME(end_time);
-  SAME(impact_duration);
-  SAME(impact_dt);
-  SAME(later_dt);
-  SAME(later_v_max);
-  SAME(ballistic_distance);
-
-  SAME(receiver_depth);
-  SAME(sample_interval);
-  SAME(rise_low);
-  SAME(rise_high);
-  SAME(arrival_fraction);
-  SAME(section_times);
-  SAME(section_points);
-  SAME(section_half_width);
-  SAME(snapshot_interval);
-  SAME(progress_interval);
-  SAME(checkpoint_interval);
-  SAME(resume);
-
-  SAME(packing.seed);
-  SAME(packing.file);
-  SAME(packing.only);
-  SAME(packing.expected_fraction);
-  SAME(packing.cloud_fraction);
-  SAME(packing.gravity_overlap);
-  SAME(packing.drag);
-  SAME(packing.relaxation_drag);
-  SAME(packing.stiffening);
-  SAME(packing.threshold);
-  SAME(packing.final_threshold);
-  SAME(packing.max_time);
-  SAME(packing.final_time);
-  SAME(packing.gravity_steps);
+TEST(DeclaredDefaults, PrintedWithBounds)
+{
+  const Declared  d;
+  const auto      docs = printed_docs(d.prm);
+  BoxConfig       box{};
+  AggregateConfig aggregate{};
+  for (Listing l : {listing(box), listing(aggregate)})
+    for (const auto &[path, e] : l)
+      if (!e.values.empty())
+        EXPECT_NE(docs.at(path).find("Values: " + e.values + "."), std::string::npos)
+          << path << ": " << docs.at(path);
+  // The bounds themselves, as a user reads them.
+  EXPECT_NE(docs.at("DEM/Contact/Restitution coefficient")
+              .find("Values: [Double 0.14...1 (inclusive)]; 0.14 < v < 1."),
+            std::string::npos);
+  EXPECT_NE(
+    docs.at("DEM/Grains/Density").find("Values: [Double 0...MAX_DOUBLE (inclusive)]; v > 0."),
+    std::string::npos);
+  EXPECT_NE(docs.at("DEM/Floor/Delay").find("Values: [Double 0...MAX_DOUBLE (inclusive)]."),
+            std::string::npos);
+  EXPECT_NE(docs.at("DEM/Aggregate/Gravity/Leaf size")
+              .find("Values: [Integer range 1...1000 (inclusive)]."),
+            std::string::npos);
+  EXPECT_NE(docs.at("DEM/Aggregate/Receivers/Cross-section times")
+              .find("Values: [List of <[Double 0...MAX_DOUBLE (inclusive)]>"),
+            std::string::npos);
+  EXPECT_NE(docs.at("DEM/Mode").find("Values: [Selection box|aggregate ]."), std::string::npos);
 }

@@ -30,87 +30,100 @@ namespace cocoa::coupling
     return out;
   }
 
+  namespace
+  {
+    /// The checks of find_main_pulse on its arguments (InputError).
+    void
+    check_history(const std::vector<double> &t, const std::vector<double> &v,
+                  const PulseWindowSettings &s)
+    {
+      const std::size_t n = t.size();
+      if (n < 3 || v.size() != n)
+        throw InputError("A history needs at least 3 samples (and as many values as times).");
+      for (std::size_t k = 1; k < n; ++k)
+        if (!(t[k] > t[k - 1]))
+          throw InputError("History times must increase strictly (sample " + std::to_string(k) +
+                           ").");
+      if (!(s.quiet_fraction > 0 && s.quiet_fraction < 1) || !(s.quiet_duration > 0) ||
+          !(s.taper >= 0 && s.taper <= s.quiet_duration))
+        throw InputError("Pulse window: need 0 < quiet fraction < 1, quiet duration > 0 "
+                         "and 0 <= taper <= quiet duration.");
+    }
+
+    /// Index of the largest |v| (the first of equal ones).
+    std::size_t
+    peak_index(const std::vector<double> &v)
+    {
+      std::size_t ip = 0;
+      for (std::size_t k = 1; k < v.size(); ++k)
+        if (std::abs(v[k]) > std::abs(v[ip]))
+          ip = k;
+      return ip;
+    }
+
+    /// A stretch of quiet samples (|v| below the quiet level) next to the
+    /// peak.
+    struct QuietStretch
+    {
+      bool        found = false; ///< one at least quiet_duration long
+      bool        open  = false; ///< (not found) a shorter one reaches the record's end
+      std::size_t near  = 0;     ///< its sample nearest the peak
+    };
+
+    /// Walking from the peak @p ip backwards (@p forward false) or
+    /// forwards: the first quiet stretch (|v| < @p quiet) lasting at least
+    /// @p duration.
+    QuietStretch
+    first_quiet_stretch(const std::vector<double> &t, const std::vector<double> &v, std::size_t ip,
+                        double quiet, double duration, bool forward)
+    {
+      QuietStretch         q;
+      const std::ptrdiff_t n = std::ptrdiff_t(t.size()), step = forward ? 1 : -1;
+      q.near = ip;
+      for (std::ptrdiff_t i = std::ptrdiff_t(ip); i >= 0 && i < n; i += step)
+        {
+          const std::size_t k = std::size_t(i);
+          if (!(std::abs(v[k]) < quiet))
+            {
+              q.open = false;
+              continue;
+            }
+          if (!q.open)
+            q.near = k, q.open = true;
+          if ((forward ? t[k] - t[q.near] : t[q.near] - t[k]) >= duration)
+            {
+              q.found = true, q.open = false;
+              return q;
+            }
+        }
+      return q;
+    }
+  } // namespace
+
   PulseWindow
-  find_main_pulse(const std::vector<double> &t,
-                  const std::vector<double> &v,
+  find_main_pulse(const std::vector<double> &t, const std::vector<double> &v,
                   const PulseWindowSettings &s)
   {
-    const std::size_t n = t.size();
-    if (n < 3 || v.size() != n)
-      throw InputError("A history needs at least 3 samples (and as many values as times).");
-    for (std::size_t k = 1; k < n; ++k)
-      if (!(t[k] > t[k - 1]))
-        throw InputError("History times must increase strictly (sample " +
-                         std::to_string(k) + ").");
-    if (!(s.quiet_fraction > 0 && s.quiet_fraction < 1) || !(s.quiet_duration > 0) ||
-        !(s.taper >= 0 && s.taper <= s.quiet_duration))
-      throw InputError("Pulse window: need 0 < quiet fraction < 1, quiet duration > 0 "
-                       "and 0 <= taper <= quiet duration.");
-    std::size_t ip = 0;
-    for (std::size_t k = 1; k < n; ++k)
-      if (std::abs(v[k]) > std::abs(v[ip]))
-        ip = k;
-    PulseWindow w;
+    check_history(t, v, s);
+    const std::size_t ip = peak_index(v);
+    PulseWindow       w;
     w.t_peak = t[ip];
     w.v_peak = v[ip];
     if (!(std::abs(v[ip]) > 0))
       throw InputError("The history is zero everywhere: no pulse.");
     const double quiet = s.quiet_fraction * std::abs(v[ip]);
-
-    // Backwards: the first quiet stretch of quiet_duration before the peak.
-    w.t_start     = t.front();
-    w.taper_start = false;
-    {
-      std::size_t run_end = ip; // index of the quiet sample nearest the pulse
-      bool        in_run  = false;
-      for (std::size_t k = ip + 1; k-- > 0;)
-        {
-          if (std::abs(v[k]) < quiet)
-            {
-              if (!in_run)
-                run_end = k, in_run = true;
-              if (t[run_end] - t[k] >= s.quiet_duration)
-                {
-                  w.t_start     = t[run_end] - s.taper;
-                  w.taper_start = s.taper > 0;
-                  break;
-                }
-            }
-          else
-            in_run = false;
-        }
-    }
-    // Forwards: the first quiet stretch after the peak.
-    w.t_end     = t.back();
+    // Backwards: the first quiet stretch before the peak; without one the
+    // window starts at the record's first sample, untapered.
+    const QuietStretch before = first_quiet_stretch(t, v, ip, quiet, s.quiet_duration, false);
+    w.t_start                 = before.found ? t[before.near] - s.taper : t.front();
+    w.taper_start             = before.found && s.taper > 0;
+    // Forwards: the first quiet stretch after the peak. One reaching the
+    // end of the record, shorter than quiet_duration but at least the
+    // taper, still ends the pulse.
+    const QuietStretch after = first_quiet_stretch(t, v, ip, quiet, s.quiet_duration, true);
+    w.truncated = !(after.found || (after.open && t.back() - t[after.near] >= s.taper));
+    w.t_end     = w.truncated ? t.back() : t[after.near] + s.taper;
     w.taper_end = s.taper > 0;
-    w.truncated = true;
-    {
-      std::size_t run_start = ip;
-      bool        in_run    = false;
-      for (std::size_t k = ip; k < n; ++k)
-        {
-          if (std::abs(v[k]) < quiet)
-            {
-              if (!in_run)
-                run_start = k, in_run = true;
-              if (t[k] - t[run_start] >= s.quiet_duration)
-                {
-                  w.t_end     = t[run_start] + s.taper;
-                  w.truncated = false;
-                  break;
-                }
-            }
-          else
-            in_run = false;
-        }
-      // A quiet stretch reaching the end of the record, shorter than
-      // quiet_duration but at least the taper, still ends the pulse.
-      if (w.truncated && in_run && t.back() - t[run_start] >= s.taper)
-        {
-          w.t_end     = t[run_start] + s.taper;
-          w.truncated = false;
-        }
-    }
     if (w.truncated && !s.taper_truncated_end)
       w.taper_end = false;
     w.t_end = std::min(w.t_end, t.back());
@@ -128,7 +141,7 @@ namespace cocoa::coupling
       std::size_t       k = std::upper_bound(t.begin(), t.end(), x) - t.begin();
       k                   = std::min(std::max<std::size_t>(k, 1), n - 1) - 1; // segment [k, k+1]
       const double h      = t[k + 1] - t[k];
-      auto slope = [&](std::size_t i) {
+      auto         slope  = [&](std::size_t i) {
         if (i == 0)
           return (v[1] - v[0]) / (t[1] - t[0]);
         if (i == n - 1)
@@ -153,19 +166,15 @@ namespace cocoa::coupling
   } // namespace
 
   FloorTableRows
-  make_floor_table(const std::vector<double> &t,
-                   const std::vector<double> &v,
-                   const PulseWindow &        w,
-                   const PulseWindowSettings &s,
-                   double                     interval,
-                   double                     delay)
+  make_floor_table(const std::vector<double> &t, const std::vector<double> &v, const PulseWindow &w,
+                   const PulseWindowSettings &s, double interval, double delay)
   {
     if (!(interval > 0) || !(delay > 0))
       throw InputError("Floor table: the interval and the delay must be positive.");
     if (!(w.t_end > w.t_start))
       throw InputError("Floor table: empty window.");
-    const std::size_t steps =
-      std::max<std::size_t>(2, static_cast<std::size_t>(std::ceil((w.t_end - w.t_start) / interval)));
+    const std::size_t steps = std::max<std::size_t>(
+      2, static_cast<std::size_t>(std::ceil((w.t_end - w.t_start) / interval)));
     const double   h = (w.t_end - w.t_start) / steps;
     FloorTableRows r;
     r.time.push_back(0);
@@ -189,35 +198,40 @@ namespace cocoa::coupling
     const std::size_t m = r.time.size();
     r.acceleration.assign(m, 0.0);
     for (std::size_t k = 1; k + 1 < m; ++k)
-      r.acceleration[k] =
-        (r.velocity[k + 1] - r.velocity[k - 1]) / (r.time[k + 1] - r.time[k - 1]);
-    r.acceleration[m - 1] = (r.velocity[m - 1] - r.velocity[m - 2]) / (r.time[m - 1] - r.time[m - 2]);
+      r.acceleration[k] = (r.velocity[k + 1] - r.velocity[k - 1]) / (r.time[k + 1] - r.time[k - 1]);
+    r.acceleration[m - 1] =
+      (r.velocity[m - 1] - r.velocity[m - 2]) / (r.time[m - 1] - r.time[m - 2]);
     return r;
   }
+
+  namespace
+  {
+    /// The largest of 0 and f(x) over the values x.
+    template <class F>
+    double
+    largest(const std::vector<double> &values, F f)
+    {
+      double m = 0;
+      for (double x : values)
+        m = std::max(m, f(x));
+      return m;
+    }
+  } // namespace
 
   double
   FloorTableRows::peak_outward_acceleration() const
   {
-    double m = 0;
-    for (double a : acceleration)
-      m = std::max(m, a);
-    return m;
+    return largest(acceleration, [](double a) { return a; });
   }
   double
   FloorTableRows::peak_inward_acceleration() const
   {
-    double m = 0;
-    for (double a : acceleration)
-      m = std::max(m, -a);
-    return m;
+    return largest(acceleration, [](double a) { return -a; });
   }
   double
   FloorTableRows::peak_velocity() const
   {
-    double m = 0;
-    for (double x : velocity)
-      m = std::max(m, x);
-    return m;
+    return largest(velocity, [](double x) { return x; });
   }
   double
   FloorTableRows::lowest_displacement() const

@@ -38,9 +38,9 @@ namespace cocoa::coupling
   /// The main pulse of a history v(t).
   struct PulseWindow
   {
-    double t_peak = 0; ///< time of the largest |v| [s]
-    double v_peak = 0; ///< v there (signed) [m/s]
-    double t_start = 0, t_end = 0; ///< the window, tapers included [s]
+    double t_peak  = 0;                          ///< time of the largest |v| [s]
+    double v_peak  = 0;                          ///< v there (signed) [m/s]
+    double t_start = 0, t_end = 0;               ///< the window, tapers included [s]
     bool   taper_start = true, taper_end = true; ///< whether each end is tapered
     /// The record ends before the pulse is over (the last quiet_duration
     /// of the record is not quiet): the window ends at the record's end,
@@ -56,8 +56,7 @@ namespace cocoa::coupling
   /// Throws InputError if @p t is not strictly increasing or has fewer than 3
   /// samples, or if v is zero everywhere.
   PulseWindow
-  find_main_pulse(const std::vector<double> &t,
-                  const std::vector<double> &v,
+  find_main_pulse(const std::vector<double> &t, const std::vector<double> &v,
                   const PulseWindowSettings &settings);
 
   /// A floor-motion table (doc/exchange.md, coupling -> dem): vertical
@@ -93,10 +92,7 @@ namespace cocoa::coupling
   /// floor's last velocity, which the DEM's table reader holds after the
   /// last row (dem::FloorTable).
   FloorTableRows
-  make_floor_table(const std::vector<double> &t,
-                   const std::vector<double> &v,
-                   const PulseWindow &        window,
-                   const PulseWindowSettings &settings,
-                   double                     interval,
-                   double                     delay);
+  make_floor_table(const std::vector<double> &t, const std::vector<double> &v,
+                   const PulseWindow &window, const PulseWindowSettings &settings, double interval,
+                   double delay);
 } // namespace cocoa::coupling

@@ -15,6 +15,7 @@ add_library(cocoa_coupling STATIC
   ensemble_spread.cc
   fixed_width_bins.cc
   floor_pulse.cc
+  floor_settings.cc
   floor_stage.cc
   local_gravity.cc
   parameter_tools.cc

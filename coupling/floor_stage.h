@@ -16,14 +16,15 @@ namespace cocoa::coupling
   struct FloorBin
   {
     double theta_deg = 0, lo_deg = 0, hi_deg = 0, area_m2 = 0;
-    double gravity = 0;                     ///< normal gravity used [m/s^2]
+    double gravity      = 0;                 ///< normal gravity used [m/s^2]
     double window_start = 0, window_end = 0; ///< in the wave's time [s]
-    double delay = 0;            ///< the table's rest before the window [s]
-    double peak_velocity = 0;    ///< largest outward floor velocity [m/s]
+    double delay                     = 0;    ///< the table's rest before the window [s]
+    double peak_velocity             = 0;    ///< largest outward floor velocity [m/s]
     double peak_outward_acceleration = 0, peak_inward_acceleration = 0; ///< [m/s^2]
-    double lowest_displacement = 0, final_displacement = 0; ///< [m]
-    double final_velocity = 0; ///< the table's last velocity (0 unless a held truncated pulse) [m/s]
-    bool   truncated = false, run_dem = false;
+    double lowest_displacement = 0, final_displacement = 0;             ///< [m]
+    double final_velocity =
+      0; ///< the table's last velocity (0 unless a held truncated pulse) [m/s]
+    bool truncated = false, run_dem = false;
     /// Fraction of the bin's area inside the crater (excavated, not
     /// lofted; coupling/crater_zone.h) [-]
     double crater_fraction = 0;

@@ -11,6 +11,8 @@ add_library(cocoa_coupling STATIC
   ejecta_builder.cc
   ejecta_cohesion.cc
   ejecta_crater.cc
+  ejecta_lofting.cc
+  ejecta_settings.cc
   ejecta_stage.cc
   ensemble_spread.cc
   fixed_width_bins.cc

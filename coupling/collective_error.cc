@@ -37,4 +37,20 @@ namespace cocoa::coupling
       throw RunError(message);
     throw std::runtime_error(message);
   }
+
+  void
+  run_collectively(MPI_Comm comm, const std::function<void()> &work)
+  {
+    int         kind = no_failure;
+    std::string message;
+    try
+      {
+        work();
+      }
+    catch (const std::exception &e)
+      {
+        kind = failure_kind(e), message = e.what();
+      }
+    throw_first_failure(kind, message, comm);
+  }
 } // namespace cocoa::coupling

@@ -5,6 +5,7 @@
 #include <mpi.h>
 
 #include <exception>
+#include <functional>
 #include <string>
 
 namespace cocoa::coupling
@@ -29,4 +30,10 @@ namespace cocoa::coupling
   /// the message of the first rank that reported that kind.
   void
   throw_first_failure(int kind, std::string message, MPI_Comm comm);
+
+  /// Collective over @p comm: run @p work; an exception it throws on any
+  /// rank is thrown on every rank as throw_first_failure does (the others
+  /// do not wait for that rank in a later collective).
+  void
+  run_collectively(MPI_Comm comm, const std::function<void()> &work);
 } // namespace cocoa::coupling

@@ -1,6 +1,7 @@
 # The coupling between stages and the pipeline driver (`cocoa FILE.prm`).
 add_library(cocoa_coupling STATIC
   aggregate_source.cc
+  box_log.cc
   box_placement.cc
   collective_error.cc
   crater_zone.cc

@@ -3,9 +3,9 @@
 #include "common/cpu_check.h"
 #include "common/data_directory.h"
 #include "common/error.h"
-#include "common/version.h"
 #include "common/interrupt.h"
 #include "common/run_identity.h"
+#include "common/version.h"
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/multithread_info.h>
@@ -19,31 +19,27 @@ namespace cocoa
   declare_common(ParameterHandler &prm, const std::string &default_output)
   {
     System::declare(prm);
-    cocoa::declare(prm, "Output directory", default_output,
-                   Patterns::Anything(), "path",
+    cocoa::declare(prm, "Output directory", default_output, Patterns::Anything(), "path",
                    "Folder for every file this run writes (created if "
                    "needed). Nothing is written outside it.");
   }
 
   CommandLine
-  CommandLine::parse(int                             argc,
-                     char **                         argv,
-                     const std::vector<std::string> &accepted_extra)
+  CommandLine::parse(int argc, char **argv, const std::vector<std::string> &accepted_extra)
   {
     CommandLine c;
-    c.mode = Mode::run;
+    c.mode         = Mode::run;
     bool have_mode = false;
     auto set_mode  = [&](Mode m, const std::string &opt) {
       if (have_mode)
-        throw InputError("Option " + opt +
-                         " cannot be combined with another mode option.");
+        throw InputError("Option " + opt + " cannot be combined with another mode option.");
       c.mode    = m;
       have_mode = true;
     };
     for (int i = 1; i < argc; ++i)
       {
-        const std::string a = argv[i];
-        auto value = [&](const std::string &opt) -> std::string {
+        const std::string a     = argv[i];
+        auto              value = [&](const std::string &opt) -> std::string {
           if (i + 1 >= argc)
             throw InputError("Option " + opt + " needs a value.");
           return argv[++i];
@@ -87,22 +83,20 @@ namespace cocoa
         else if (c.file.empty())
           c.file = a;
         else
-          throw InputError("More than one parameter file given ('" + c.file +
-                           "' and '" + a + "').");
+          throw InputError("More than one parameter file given ('" + c.file + "' and '" + a +
+                           "').");
       }
     if (argc <= 1)
       c.mode = Mode::help;
     if ((c.mode == Mode::run || c.mode == Mode::validate) && c.file.empty())
-      throw InputError("No parameter file given. Usage: " +
-                       std::string(argv[0]) + " FILE.prm (see --help).");
+      throw InputError("No parameter file given. Usage: " + std::string(argv[0]) +
+                       " FILE.prm (see --help).");
     return c;
   }
 
   void
-  report_error(const std::string &program,
-               const std::string &kind,
-               const std::string &message,
-               MPI_Comm           comm)
+  report_error(const std::string &program, const std::string &kind, const std::string &message,
+               MPI_Comm comm)
   {
     int rank = 0;
     MPI_Comm_rank(comm, &rank);
@@ -137,13 +131,79 @@ namespace cocoa
     }
   } // namespace
 
+  void
+  start_program()
+  {
+    check_cpu();
+    export_data_directory();
+    install_interrupt_handlers();
+  }
+
+  bool
+  print_information(const CommandLine &cl, const ParameterHandler &prm, const std::string &program,
+                    const std::function<void()> &help, bool root)
+  {
+    using Mode = CommandLine::Mode;
+    if (cl.mode != Mode::help && cl.mode != Mode::version && cl.mode != Mode::print_parameters)
+      return false;
+    if (!root)
+      return true;
+    if (cl.mode == Mode::help)
+      help();
+    else if (cl.mode == Mode::version)
+      std::cout << version_line(program) << std::endl;
+    else
+      prm.print_parameters(std::cout, ParameterHandler::PRM);
+    return true;
+  }
+
+  namespace
+  {
+    /// run_stage after the modes that only print: read and check the
+    /// parameters, then run the stage (unless --validate).
+    int
+    check_and_run(const CommandLine &cl, ParameterHandler &prm, const Stage &stage, MPI_Comm comm,
+                  bool root)
+    {
+      const std::string program = "cocoa-" + stage.name;
+      if (cl.mode == CommandLine::Mode::summary)
+        throw InputError("--summary is an option of the pipeline driver "
+                         "'cocoa', not of " +
+                         program + ".");
+      ParameterSource source;
+      source.read(prm, cl.file, cl.overrides);
+      const Parameters p(prm, source);
+      const System     system = System::from_parameters(p);
+      stage.check(p, system);
+      if (cl.mode == CommandLine::Mode::validate)
+        {
+          if (root)
+            std::cout << cl.file << ": valid parameters for " << program << std::endl;
+          return 0;
+        }
+      // The run's identity: its physics, not its folder, its checkpoint
+      // interval or thread count (common/run_identity.h), so that a rerun
+      // with another checkpoint interval resumes and reuses the results.
+      const std::string text = parameters_as_text(prm);
+      OutputDirectory   out(p.get("Output directory"), stage.name, text, comm, cl.overwrite,
+                            run_identity(text, {{p.get("Output directory"), "<output>"}}));
+      if (root)
+        {
+          std::cout << program << " " << cl.file << "\n" << system.summary_table() << std::flush;
+          write_file_atomically(out.file("system.json"), system.summary_json());
+        }
+      RunContext ctx{comm, p, system, out, root};
+      stage.run(ctx);
+      out.finish();
+      return 0;
+    }
+  } // namespace
+
   int
   run_stage(int argc, char **argv, const Stage &stage)
   {
     dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-    check_cpu();
-    export_data_directory();
-    install_interrupt_handlers();
+    start_program();
     MPI_Comm          comm    = MPI_COMM_WORLD;
     const bool        root    = dealii::Utilities::MPI::this_mpi_process(comm) == 0;
     const std::string program = "cocoa-" + stage.name;
@@ -153,55 +213,10 @@ namespace cocoa
         ParameterHandler  prm;
         declare_common(prm, "results/" + stage.name);
         stage.declare(prm);
-        if (cl.mode == CommandLine::Mode::help)
-          {
-            if (root)
-              print_help(stage);
-            return 0;
-          }
-        if (cl.mode == CommandLine::Mode::version)
-          {
-            if (root)
-              std::cout << version_line(program) << std::endl;
-            return 0;
-          }
-        if (cl.mode == CommandLine::Mode::print_parameters)
-          {
-            if (root)
-              prm.print_parameters(std::cout, ParameterHandler::PRM);
-            return 0;
-          }
-        if (cl.mode == CommandLine::Mode::summary)
-          throw InputError("--summary is an option of the pipeline driver "
-                           "'cocoa', not of " + program + ".");
-        ParameterSource source;
-        source.read(prm, cl.file, cl.overrides);
-        const Parameters p(prm, source);
-        const System     system = System::from_parameters(p);
-        stage.check(p, system);
-        if (cl.mode == CommandLine::Mode::validate)
-          {
-            if (root)
-              std::cout << cl.file << ": valid parameters for " << program
-                        << std::endl;
-            return 0;
-          }
-        // The run's identity: its physics, not its folder, its checkpoint
-        // interval or thread count (common/run_identity.h), so that a rerun
-        // with another checkpoint interval resumes and reuses the results.
-        const std::string text = parameters_as_text(prm);
-        OutputDirectory   out(p.get("Output directory"), stage.name, text, comm, cl.overwrite,
-                            run_identity(text, {{p.get("Output directory"), "<output>"}}));
-        if (root)
-          {
-            std::cout << program << " " << cl.file << "\n"
-                      << system.summary_table() << std::flush;
-            write_file_atomically(out.file("system.json"), system.summary_json());
-          }
-        RunContext ctx{comm, p, system, out, root};
-        stage.run(ctx);
-        out.finish();
-        return 0;
+        if (print_information(
+              cl, prm, program, [&] { print_help(stage); }, root))
+          return 0;
+        return check_and_run(cl, prm, stage, comm, root);
       }
     catch (const InputError &e)
       {
@@ -220,8 +235,7 @@ namespace cocoa
       }
     catch (const std::exception &e)
       {
-        std::cerr << program << " (rank "
-                  << dealii::Utilities::MPI::this_mpi_process(comm)
+        std::cerr << program << " (rank " << dealii::Utilities::MPI::this_mpi_process(comm)
                   << "): internal error: " << e.what() << std::endl;
         if (dealii::Utilities::MPI::n_mpi_processes(comm) > 1)
           MPI_Abort(comm, 4);

@@ -24,11 +24,11 @@ namespace cocoa
   /// What a stage's run() receives.
   struct RunContext
   {
-    MPI_Comm               comm;
-    const Parameters &     parameters;
-    const System &         system;
-    OutputDirectory &      output;
-    bool                   verbose; ///< true on rank 0
+    MPI_Comm          comm;
+    const Parameters &parameters;
+    const System     &system;
+    OutputDirectory  &output;
+    bool              verbose; ///< true on rank 0
   };
 
   /// A stage executable: how to declare, check and run it.
@@ -78,10 +78,22 @@ namespace cocoa
     /// (e.g. "--from") take a value and are passed through in extra as
     /// "--from=value".
     static CommandLine
-    parse(int                             argc,
-          char **                         argv,
-          const std::vector<std::string> &accepted_extra = {});
+    parse(int argc, char **argv, const std::vector<std::string> &accepted_extra = {});
   };
+
+  /// What every executable does first, after MPI_Init: check the CPU
+  /// (common/cpu_check.h), export the data directory and install the
+  /// signal handlers (common/interrupt.h).
+  void
+  start_program();
+
+  /// The modes that only print (--help, --version, --print-parameters):
+  /// print what @p cl asks for on rank 0 (@p root) and return true; false
+  /// for the other modes. @p help prints the help text, @p program names
+  /// the executable in the version line.
+  bool
+  print_information(const CommandLine &cl, const ParameterHandler &prm, const std::string &program,
+                    const std::function<void()> &help, bool root);
 
   /// Run a stage executable; returns the process exit code (0 success,
   /// 2 bad input, 3 run failure).
@@ -90,6 +102,6 @@ namespace cocoa
 
   /// Print an error message from rank 0 in a uniform style.
   void
-  report_error(const std::string &program, const std::string &kind,
-               const std::string &message, MPI_Comm comm);
+  report_error(const std::string &program, const std::string &kind, const std::string &message,
+               MPI_Comm comm);
 } // namespace cocoa

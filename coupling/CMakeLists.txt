@@ -23,6 +23,7 @@ add_library(cocoa_coupling STATIC
   local_gravity.cc
   parameter_tools.cc
   pipeline.cc
+  report_stage.cc
   run_summary.cc
   surface_history.cc)
 target_link_libraries(cocoa_coupling cocoa_wave cocoa_dem cocoa_dispersion cocoa_photometry

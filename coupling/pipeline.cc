@@ -19,6 +19,7 @@
 #include "coupling/ejecta_stage.h"
 #include "coupling/floor_stage.h"
 #include "coupling/parameter_tools.h"
+#include "coupling/report_stage.h"
 #include "common/run_identity.h"
 #include "coupling/run_summary.h"
 #include "dispersion/dispersion_stage.h"
@@ -79,9 +80,6 @@ namespace cocoa::coupling
           out.push_back(f);
       return out;
     }
-
-    Stage
-    make_report_stage();
 
     std::vector<Step>
     steps()
@@ -182,49 +180,6 @@ namespace cocoa::coupling
                f.push_back(root + "/" + n + "/" + n + ".run.json");
            return existing(f);
          }});
-      return s;
-    }
-
-    Stage
-    make_report_stage()
-    {
-      Stage s;
-      s.name        = "report";
-      s.purpose     = "summary.json, the figures and index.html of a pipeline run";
-      s.parallelism = "serial (rank 0).";
-      s.declare     = [](ParameterHandler &prm) {
-        cocoa::declare(prm, "Pipeline/Make figures", "true", Patterns::Bool(), "-",
-                       "Draw the figures and write report/index.html (tools/make_figures.py, "
-                       "Python 3 with numpy, matplotlib and h5py) after the stages have run; "
-                       "report/summary.json is written in any case.");
-        cocoa::declare(prm, "Pipeline/Python", "/usr/bin/python3", Patterns::Anything(), "path",
-                       "Python interpreter with numpy, matplotlib and h5py (Debian's).");
-      };
-      s.check = [](const Parameters &p, const System &) {
-        if (p.get_bool("Pipeline/Make figures") && !fs::exists(p.get("Pipeline/Python")))
-          throw p.error("Pipeline/Python", "no such interpreter; run tools/setup.");
-        if (p.get_bool("Pipeline/Make figures") &&
-            !fs::exists(data_directory() + "/tools/make_figures.py"))
-          throw p.error("Pipeline/Make figures",
-                        "tools/make_figures.py is missing from cocoa's data folder '" +
-                          data_directory() + "'; reinstall cocoa.");
-      };
-      s.run = [](RunContext &ctx) {
-        if (!ctx.verbose)
-          return;
-        const std::string root = fs::path(ctx.output.directory()).parent_path().string();
-        write_file_atomically(ctx.output.file("summary.json"), summary_json(root));
-        if (!ctx.parameters.get_bool("Pipeline/Make figures"))
-          return;
-        const std::string cmd = "'" + ctx.parameters.get("Pipeline/Python") + "' '" +
-                                data_directory() + "/tools/make_figures.py' '" + root +
-                                "'";
-        std::cout << "report: " << cmd << std::endl;
-        if (std::system(cmd.c_str()) != 0)
-          throw RunError("Drawing the figures failed (see the messages above); the results "
-                         "themselves are complete in " + root +
-                         ". Check Pipeline/Python (numpy, matplotlib, h5py: run tools/setup).");
-      };
       return s;
     }
 

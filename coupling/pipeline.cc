@@ -19,6 +19,7 @@
 #include "coupling/ejecta_stage.h"
 #include "coupling/floor_stage.h"
 #include "coupling/parameter_tools.h"
+#include "coupling/pipeline_timing.h"
 #include "coupling/report_stage.h"
 #include "common/run_identity.h"
 #include "coupling/run_summary.h"
@@ -270,39 +271,6 @@ namespace cocoa::coupling
         throw Interrupted("interrupted by signal " + std::to_string(any) + ": " + where);
     }
 
-    /// Record a step's wall time in pipeline_timing.csv (rank 0).
-    void
-    record_time(const std::string &dir, const std::string &step, double seconds)
-    {
-      const std::string path = dir + "/pipeline_timing.csv";
-      std::map<std::string, std::string> rows;
-      std::vector<std::string>           order;
-      if (fs::exists(path))
-        {
-          std::istringstream in(read_text_file(path));
-          std::string        line;
-          std::getline(in, line); // header
-          while (std::getline(in, line))
-            {
-              const auto c = line.find(',');
-              if (c == std::string::npos)
-                continue;
-              const std::string k = line.substr(0, c);
-              if (!rows.count(k))
-                order.push_back(k);
-              rows[k] = line;
-            }
-        }
-      if (!rows.count(step))
-        order.push_back(step);
-      char buf[64];
-      std::snprintf(buf, sizeof buf, "%.3f", seconds);
-      rows[step] = step + "," + buf;
-      std::string text = "stage,wall_time_s\n";
-      for (const auto &k : order)
-        text += rows[k] + "\n";
-      write_file_atomically(path, text);
-    }
   } // namespace
 
   int
@@ -534,21 +502,9 @@ namespace cocoa::coupling
               std::cout << summary_text(summary);
             if (fs::exists(dir + "/report/index.html"))
               std::cout << "  report                           " << dir << "/report/index.html\n";
+            // The last run of each stage (skipped stages keep their time).
             if (fs::exists(dir + "/pipeline_timing.csv"))
-              {
-                // The last run of each stage (skipped stages keep their time).
-                std::istringstream in(read_text_file(dir + "/pipeline_timing.csv"));
-                std::string        line, times;
-                std::getline(in, line); // header
-                while (std::getline(in, line))
-                  {
-                    const auto c = line.find(',');
-                    if (c != std::string::npos)
-                      times += (times.empty() ? "" : ", ") + line.substr(0, c) + " " +
-                               Progress::format_duration(std::stod(line.substr(c + 1)));
-                  }
-                std::cout << "  stage wall times (last run)      " << times << "\n";
-              }
+              std::cout << "  stage wall times (last run)      " << stage_times(dir) << "\n";
             std::cout << "cocoa: finished in "
                       << Progress::format_duration(
                            std::chrono::duration<double>(std::chrono::steady_clock::now() - start)

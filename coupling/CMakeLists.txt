@@ -23,6 +23,7 @@ add_library(cocoa_coupling STATIC
   local_gravity.cc
   parameter_tools.cc
   pipeline.cc
+  pipeline_steps.cc
   pipeline_timing.cc
   report_stage.cc
   run_summary.cc

@@ -1,8 +1,6 @@
 #include "coupling/pipeline.h"
 
 #include "common/application.h"
-#include "common/cpu_check.h"
-#include "common/data_directory.h"
 #include "common/error.h"
 #include "common/file_integrity.h"
 #include "common/hash.h"
@@ -11,33 +9,21 @@
 #include "common/output_directory.h"
 #include "common/progress.h"
 #include "common/provenance.h"
+#include "common/run_identity.h"
 #include "common/version.h"
-#include "coupling/aggregate_source.h"
 #include "coupling/collective_error.h"
-#include "coupling/dem_bins_stage.h"
-#include "coupling/dem_members.h"
-#include "coupling/ejecta_stage.h"
-#include "coupling/floor_stage.h"
 #include "coupling/parameter_tools.h"
 #include "coupling/pipeline_steps.h"
 #include "coupling/pipeline_timing.h"
-#include "coupling/report_stage.h"
-#include "common/run_identity.h"
 #include "coupling/run_summary.h"
-#include "dispersion/dispersion_stage.h"
-#include "photometry/photometry_stage.h"
-#include "wave/stage.h"
 
 #include <deal.II/base/mpi.h>
-
 
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
-#include <map>
-#include <sstream>
 
 namespace fs = std::filesystem;
 
@@ -91,8 +77,7 @@ namespace cocoa::coupling
     /// with the pipeline's values, the output folder and its inputs set.
     void
     step_parameters(const Step &step, const Stage &stage, const ParameterHandler &prm,
-                    const Parameters &p, const std::string &dir, ParameterHandler &sp,
-                    bool ready)
+                    const Parameters &p, const std::string &dir, ParameterHandler &sp, bool ready)
     {
       declare_common(sp, dir + "/" + step.name);
       stage.declare(sp);
@@ -100,25 +85,6 @@ namespace cocoa::coupling
       sp.set("Output directory", dir + "/" + step.name);
       if (step.connect)
         step.connect(sp, p, dir, ready);
-    }
-
-    /// Run a stage; a failure on any rank stops every rank with that rank's
-    /// message (the serial stages work on rank 0 only while the others wait
-    /// here, so an error there must not leave them waiting in a collective).
-    void
-    run_on_all_ranks(const Stage &stage, RunContext &ctx)
-    {
-      int         kind = no_failure;
-      std::string message;
-      try
-        {
-          stage.run(ctx);
-        }
-      catch (const std::exception &e)
-        {
-          kind = failure_kind(e), message = e.what();
-        }
-      throw_first_failure(kind, message, ctx.comm);
     }
 
     /// Collective: if any rank has received a signal (one that came while
@@ -132,6 +98,310 @@ namespace cocoa::coupling
         throw Interrupted("interrupted by signal " + std::to_string(any) + ": " + where);
     }
 
+    /// The stages that --from and --only name ("" if not given).
+    struct StageSelection
+    {
+      std::string from, only;
+    };
+
+    StageSelection
+    stage_selection(const CommandLine &cl, const std::vector<Step> &all)
+    {
+      StageSelection sel;
+      for (const auto &e : cl.extra)
+        {
+          const auto v                                      = e.substr(e.find('=') + 1);
+          (e.rfind("--from", 0) == 0 ? sel.from : sel.only) = v;
+        }
+      for (const auto &name : {sel.from, sel.only})
+        if (!name.empty())
+          {
+            bool known = false;
+            for (const auto &s : all)
+              known = known || s.name == name;
+            if (!known)
+              throw InputError("Unknown stage '" + name + "' (see --help).");
+          }
+      return sel;
+    }
+
+    /// What every step of a run shares.
+    struct PipelineRun
+    {
+      MPI_Comm                comm;
+      bool                    root;
+      const ParameterHandler &prm;
+      const ParameterSource  &source;
+      const Parameters       &p;
+      const System           &system;
+      std::string             dir; ///< the output directory
+      StageSelection          sel;
+      std::vector<Step>       all;
+    };
+
+    /// Every stage's parameters are checked before any work, with the
+    /// inputs the pipeline will give it (the files of earlier stages are
+    /// checked when the stage starts), and the DEM's grains are the
+    /// regolith's.
+    void
+    check_before_any_work(const PipelineRun &r)
+    {
+      for (const auto &step : r.all)
+        {
+          const Stage      stage = step.make();
+          ParameterHandler sp;
+          step_parameters(step, stage, r.prm, r.p, r.dir, sp, false);
+          const Parameters sparams(sp, r.source);
+          (stage.check_parameters ? stage.check_parameters : stage.check)(sparams, r.system);
+        }
+      const Parameters &p = r.p;
+      if (p.get_double("DEM/Grains/Density") != p.get_double("Coupling/Regolith/Grain density"))
+        throw p.error("DEM/Grains/Density",
+                      "the DEM boxes stand for the regolith: their grain density must be "
+                      "'Coupling/Regolith/Grain density' (" +
+                        p.get("Coupling/Regolith/Grain density") + " kg/m^3).");
+    }
+
+    /// The system's table on the terminal and system.json in the output
+    /// directory (rank 0).
+    void
+    write_system(const PipelineRun &r)
+    {
+      if (!r.root)
+        return;
+      std::cout << r.system.summary_table() << std::flush;
+      std::error_code ec;
+      fs::create_directories(r.dir, ec);
+      if (ec)
+        throw InputError("Cannot create the output directory '" + r.dir + "': " + ec.message());
+      write_file_atomically(r.dir + "/system.json", r.system.summary_json());
+    }
+
+    /// The hashes of the files @p step reads, as lines of its parameter
+    /// text. Rank 0 hashes the input files; every rank needs the text,
+    /// and stops with rank 0 if an input is damaged (it waited in the
+    /// broadcast below while rank 0 had stopped: a hang). An input its
+    /// stage recorded is checked against that record first, so that the
+    /// message names the file and the stage.
+    std::string
+    input_hashes(const Step &step, const PipelineRun &r)
+    {
+      std::string inputs;
+      if (!step.inputs)
+        return inputs;
+      run_collectively(r.comm, [&] {
+        if (r.root)
+          for (const auto &f : step.inputs(r.dir, r.p))
+            {
+              if (fs::exists(f))
+                verify_file(f);
+              inputs += "# input " + f + " " +
+                        (fs::exists(f) ? content_hash(f) : std::string("missing")) + "\n";
+            }
+      });
+      int n = int(inputs.size());
+      MPI_Bcast(&n, 1, MPI_INT, 0, r.comm);
+      inputs.resize(n);
+      MPI_Bcast(inputs.data(), n, MPI_CHAR, 0, r.comm);
+      return inputs;
+    }
+
+    /// Where the loop over the steps stands.
+    struct LoopState
+    {
+      bool rerun_rest = false; ///< --from (or --only) reached: rerun what follows
+      bool past_only  = false; ///< --only STAGE run: the later stages are left
+    };
+
+    /// A step this run does not need (Coupling/Floor/Source = aggregate).
+    void
+    pass_over(const Step &step, const PipelineRun &r, LoopState &st)
+    {
+      if (step.name == r.sel.only)
+        throw InputError("--only " + r.sel.only + ": the stage '" + r.sel.only +
+                         "' is not part of this run (Coupling/Floor/Source = aggregate: "
+                         "the floor motion comes from the aggregate run).");
+      if (step.name == r.sel.from)
+        st.rerun_rest = true;
+      if (r.root)
+        std::cout << "cocoa: stage " << step.name
+                  << " is not run: Coupling/Floor/Source = aggregate (the floor "
+                     "motion comes from "
+                  << r.p.get("Coupling/Floor/Aggregate/Run") << ")" << std::endl;
+    }
+
+    /// Whether the needed step @p step, of input hash @p hash, runs now
+    /// (--from, --only, or not up to date); false: it is left as it is.
+    bool
+    must_run(const Step &step, const std::string &hash, const PipelineRun &r, LoopState &st)
+    {
+      const std::string  sdir = r.dir + "/" + step.name;
+      const std::string &only = r.sel.only;
+      if (!only.empty() && step.name != only)
+        {
+          if (!OutputDirectory::is_complete(sdir, step.name, hash))
+            throw InputError("--only " + only + ": the earlier stage '" + step.name +
+                             "' is not complete and up to date; run without --only.");
+          return false;
+        }
+      if (!only.empty())
+        {
+          st.past_only  = true;
+          st.rerun_rest = true; // --only STAGE runs it even if it is up to date
+        }
+      if (step.name == r.sel.from)
+        st.rerun_rest = true;
+      if (!st.rerun_rest && OutputDirectory::is_complete(sdir, step.name, hash))
+        {
+          if (r.root)
+            std::cout << "cocoa: stage " << step.name << " is up to date (" << sdir << "), skipped"
+                      << std::endl;
+          return false;
+        }
+      if (!r.sel.from.empty())
+        st.rerun_rest = true; // --from: every later stage reruns
+      return true;
+    }
+
+    /// What a signal records while @p step runs (common/interrupt.h), and a
+    /// stop here if one has come.
+    void
+    prepare_interrupt(const Step &step, const PipelineRun &r, const std::string &interrupted)
+    {
+      if (r.root)
+        set_interrupt_record(
+          interrupted, JsonObject().add("stage", step.name).add("folder", r.dir + "/" + step.name),
+          "the stage " + step.name +
+            " ended at once, no checkpoint written (the same command "
+            "runs it again, from its last checkpoint if it has one), "
+            "recorded in " +
+            interrupted);
+      stop_if_interrupted(r.comm, "the pipeline, before the stage " + step.name);
+    }
+
+    /// Run @p stage in its folder, with its parameters @p sp whose text
+    /// (input hashes included) is @p text.
+    void
+    run_step(const Step &step, const Stage &stage, const ParameterHandler &sp,
+             const std::string &text, const std::string &identity, const PipelineRun &r)
+    {
+      const std::string sdir = r.dir + "/" + step.name;
+      if (r.root)
+        std::cout << "cocoa: stage " << step.name << " starts (" << sdir << ")" << std::endl;
+      const auto       t0 = std::chrono::steady_clock::now();
+      const Parameters sparams(sp, r.source);
+      stage.check(sparams, r.system); // now with its input files
+      OutputDirectory out(sdir, step.name, text, r.comm, true, identity);
+      if (r.root)
+        write_file_atomically(out.file("system.json"), r.system.summary_json());
+      RunContext ctx{r.comm, sparams, r.system, out, r.root};
+      // A failure on any rank stops every rank with that rank's message
+      // (the serial stages work on rank 0 only while the others wait
+      // here, so an error there must not leave them waiting in a collective).
+      run_collectively(r.comm, [&] { stage.run(ctx); });
+      out.finish();
+      const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (r.root)
+        {
+          record_time(r.dir, step.name, seconds);
+          std::cout << "cocoa: stage " << step.name << " done in "
+                    << Progress::format_duration(seconds) << std::endl;
+        }
+    }
+
+    /// Run the steps in order: each needed one that is not up to date (or
+    /// that --from or --only name), with its inputs' hashes.
+    void
+    run_steps(const PipelineRun &r, const std::string &interrupted)
+    {
+      LoopState st;
+      for (const auto &step : r.all)
+        {
+          if (st.past_only)
+            break; // --only: the later stages are left as they are
+          if (step.needed && !step.needed(r.p))
+            {
+              pass_over(step, r, st);
+              continue;
+            }
+          prepare_interrupt(step, r, interrupted);
+          const Stage      stage = step.make();
+          ParameterHandler sp;
+          step_parameters(step, stage, r.prm, r.p, r.dir, sp, true);
+          const std::string text = parameters_as_text(sp) + input_hashes(step, r);
+          // The same physics in another folder or on other threads is the
+          // same run (a resubmitted job reuses it).
+          const std::string identity = run_identity(text, {{r.dir, "<output>"}});
+          const std::string hash     = hash_string(step.name + "\n" + identity);
+          if (must_run(step, hash, r, st))
+            run_step(step, stage, sp, text, identity, r);
+        }
+    }
+
+    /// The run's results and times on the terminal (rank 0).
+    void
+    print_summary(const std::string &dir, double seconds)
+    {
+      const std::string summary = dir + "/report/summary.json";
+      std::cout << "cocoa: summary of " << dir << "\n";
+      if (fs::exists(summary))
+        std::cout << summary_text(summary);
+      if (fs::exists(dir + "/report/index.html"))
+        std::cout << "  report                           " << dir << "/report/index.html\n";
+      // The last run of each stage (skipped stages keep their time).
+      if (fs::exists(dir + "/pipeline_timing.csv"))
+        std::cout << "  stage wall times (last run)      " << stage_times(dir) << "\n";
+      std::cout << "cocoa: finished in " << Progress::format_duration(seconds) << std::endl;
+    }
+
+    /// Read and check the parameters, then run (the modes other than
+    /// --help, --version and --print-parameters).
+    int
+    run_pipeline(const CommandLine &cl, ParameterHandler &prm, MPI_Comm comm, bool root)
+    {
+      if (cl.file.empty())
+        throw InputError("No parameter file given (see --help).");
+      const auto           all = steps();
+      const StageSelection sel = stage_selection(cl, all);
+      ParameterSource      source;
+      source.read(prm, cl.file, cl.overrides);
+      const Parameters  p(prm, source);
+      const System      system = System::from_parameters(p);
+      const PipelineRun r{comm, root, prm, source, p, system, p.get("Output directory"), sel, all};
+      // Files written before the first stage (system.json) carry the hash
+      // of the pipeline's parameters; each stage's OutputDirectory sets its own.
+      set_parameters_hash(hash_string("cocoa\n" + parameters_as_text(prm)));
+      check_before_any_work(r);
+      if (cl.mode == CommandLine::Mode::validate)
+        {
+          if (root)
+            std::cout << cl.file << ": valid parameters for cocoa" << std::endl;
+          return 0;
+        }
+      write_system(r);
+      if (cl.mode == CommandLine::Mode::summary)
+        {
+          if (root)
+            std::cout << "wrote " << r.dir << "/system.json" << std::endl;
+          return 0;
+        }
+      const auto        start       = std::chrono::steady_clock::now();
+      const std::string interrupted = r.dir + "/interrupted.json";
+      if (root && fs::exists(interrupted))
+        std::cout << "cocoa: the last run was interrupted (" << interrupted
+                  << "): " << read_text_file(interrupted) << std::flush;
+      run_steps(r, interrupted);
+      clear_interrupt_record();
+      if (root)
+        {
+          std::error_code ec;
+          fs::remove(interrupted, ec); // every stage this run reached is complete
+          print_summary(
+            r.dir, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+        }
+      return 0;
+    }
   } // namespace
 
   int
@@ -140,9 +410,7 @@ namespace cocoa::coupling
     // DEM threads that wait passively leave the core to other work.
     setenv("OMP_WAIT_POLICY", "passive", 0);
     dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-    check_cpu();
-    export_data_directory();
-    install_interrupt_handlers();
+    start_program();
     MPI_Comm   comm = MPI_COMM_WORLD;
     const bool root = dealii::Utilities::MPI::this_mpi_process(comm) == 0;
     try
@@ -150,229 +418,9 @@ namespace cocoa::coupling
         const CommandLine cl = CommandLine::parse(argc, argv, {"--from", "--only"});
         ParameterHandler  prm;
         declare_pipeline(prm);
-        if (cl.mode == CommandLine::Mode::help)
-          {
-            if (root)
-              print_help();
-            return 0;
-          }
-        if (cl.mode == CommandLine::Mode::print_parameters)
-          {
-            if (root)
-              prm.print_parameters(std::cout, ParameterHandler::PRM);
-            return 0;
-          }
-        if (cl.mode == CommandLine::Mode::version)
-          {
-            if (root)
-              std::cout << version_line("cocoa") << std::endl;
-            return 0;
-          }
-        if (cl.file.empty())
-          throw InputError("No parameter file given (see --help).");
-        std::string from, only;
-        for (const auto &e : cl.extra)
-          {
-            const auto v = e.substr(e.find('=') + 1);
-            (e.rfind("--from", 0) == 0 ? from : only) = v;
-          }
-        const auto all = steps();
-        for (const auto &name : {from, only})
-          if (!name.empty())
-            {
-              bool known = false;
-              for (const auto &s : all)
-                known = known || s.name == name;
-              if (!known)
-                throw InputError("Unknown stage '" + name + "' (see --help).");
-            }
-        ParameterSource source;
-        source.read(prm, cl.file, cl.overrides);
-        const Parameters  p(prm, source);
-        const System      system = System::from_parameters(p);
-        const std::string dir    = p.get("Output directory");
-        // Files written before the first stage (system.json) carry the hash
-        // of the pipeline's parameters; each stage's OutputDirectory sets its own.
-        set_parameters_hash(hash_string("cocoa\n" + parameters_as_text(prm)));
-        // Every stage's parameters are checked before any work, with the
-        // inputs the pipeline will give it (the files of earlier stages are
-        // checked when the stage starts).
-        for (const auto &step : all)
-          {
-            const Stage      stage = step.make();
-            ParameterHandler sp;
-            step_parameters(step, stage, prm, p, dir, sp, false);
-            const Parameters sparams(sp, source);
-            (stage.check_parameters ? stage.check_parameters : stage.check)(sparams, system);
-          }
-        if (p.get_double("DEM/Grains/Density") != p.get_double("Coupling/Regolith/Grain density"))
-          throw p.error("DEM/Grains/Density",
-                        "the DEM boxes stand for the regolith: their grain density must be "
-                        "'Coupling/Regolith/Grain density' (" +
-                          p.get("Coupling/Regolith/Grain density") + " kg/m^3).");
-        if (cl.mode == CommandLine::Mode::validate)
-          {
-            if (root)
-              std::cout << cl.file << ": valid parameters for cocoa" << std::endl;
-            return 0;
-          }
-        if (root)
-          {
-            std::cout << system.summary_table() << std::flush;
-            std::error_code ec;
-            fs::create_directories(dir, ec);
-            if (ec)
-              throw InputError("Cannot create the output directory '" + dir +
-                               "': " + ec.message());
-            write_file_atomically(dir + "/system.json", system.summary_json());
-          }
-        if (cl.mode == CommandLine::Mode::summary)
-          {
-            if (root)
-              std::cout << "wrote " << dir << "/system.json" << std::endl;
-            return 0;
-          }
-
-        const auto        start       = std::chrono::steady_clock::now();
-        const std::string interrupted = dir + "/interrupted.json";
-        if (root && fs::exists(interrupted))
-          std::cout << "cocoa: the last run was interrupted (" << interrupted
-                    << "): " << read_text_file(interrupted) << std::flush;
-        bool rerun_rest = false, past_only = false;
-        for (const auto &step : all)
-          {
-            if (past_only)
-              break; // --only: the later stages are left as they are
-            const std::string sdir = dir + "/" + step.name;
-            if (step.needed && !step.needed(p))
-              {
-                if (step.name == only)
-                  throw InputError("--only " + only + ": the stage '" + only +
-                                   "' is not part of this run (Coupling/Floor/Source = aggregate: "
-                                   "the floor motion comes from the aggregate run).");
-                if (step.name == from)
-                  rerun_rest = true;
-                if (root)
-                  std::cout << "cocoa: stage " << step.name
-                            << " is not run: Coupling/Floor/Source = aggregate (the floor "
-                               "motion comes from "
-                            << p.get("Coupling/Floor/Aggregate/Run") << ")" << std::endl;
-                continue;
-              }
-            if (root) // what a signal records (common/interrupt.h)
-              set_interrupt_record(interrupted,
-                                   JsonObject().add("stage", step.name).add("folder", sdir),
-                                   "the stage " + step.name +
-                                     " ended at once, no checkpoint written (the same command "
-                                     "runs it again, from its last checkpoint if it has one), recorded in " +
-                                     interrupted);
-            stop_if_interrupted(comm, "the pipeline, before the stage " + step.name);
-            const Stage      stage = step.make();
-            ParameterHandler sp;
-            step_parameters(step, stage, prm, p, dir, sp, true);
-            std::string text = parameters_as_text(sp);
-            if (step.inputs)
-              {
-                // Rank 0 hashes the input files; every rank needs the text,
-                // and stops with rank 0 if an input is damaged (it waited in
-                // the broadcast below while rank 0 had stopped: a hang). An
-                // input its stage recorded is checked against that record
-                // first, so that the message names the file and the stage.
-                std::string inputs, message;
-                int         kind = no_failure;
-                if (root)
-                  try
-                    {
-                      for (const auto &f : step.inputs(dir, p))
-                        {
-                          if (fs::exists(f))
-                            verify_file(f);
-                          inputs += "# input " + f + " " +
-                                    (fs::exists(f) ? content_hash(f) : std::string("missing")) +
-                                    "\n";
-                        }
-                    }
-                  catch (const std::exception &e)
-                    {
-                      kind = failure_kind(e), message = e.what();
-                    }
-                throw_first_failure(kind, message, comm);
-                int n = int(inputs.size());
-                MPI_Bcast(&n, 1, MPI_INT, 0, comm);
-                inputs.resize(n);
-                MPI_Bcast(inputs.data(), n, MPI_CHAR, 0, comm);
-                text += inputs;
-              }
-            // The same physics in another folder or on other threads is the
-            // same run (a resubmitted job reuses it).
-            const std::string identity = run_identity(text, {{dir, "<output>"}});
-            const std::string hash     = hash_string(step.name + "\n" + identity);
-            if (!only.empty() && step.name != only)
-              {
-                if (!OutputDirectory::is_complete(sdir, step.name, hash))
-                  throw InputError("--only " + only + ": the earlier stage '" + step.name +
-                                   "' is not complete and up to date; run without --only.");
-                continue;
-              }
-            if (!only.empty())
-              {
-                past_only  = true;
-                rerun_rest = true; // --only STAGE runs it even if it is up to date
-              }
-            if (step.name == from)
-              rerun_rest = true;
-            if (!rerun_rest && OutputDirectory::is_complete(sdir, step.name, hash))
-              {
-                if (root)
-                  std::cout << "cocoa: stage " << step.name << " is up to date (" << sdir
-                            << "), skipped" << std::endl;
-                continue;
-              }
-            if (!from.empty())
-              rerun_rest = true; // --from: every later stage reruns
-            if (root)
-              std::cout << "cocoa: stage " << step.name << " starts (" << sdir << ")"
-                        << std::endl;
-            const auto       t0 = std::chrono::steady_clock::now();
-            const Parameters sparams(sp, source);
-            stage.check(sparams, system); // now with its input files
-            OutputDirectory out(sdir, step.name, text, comm, true, identity);
-            if (root)
-              write_file_atomically(out.file("system.json"), system.summary_json());
-            RunContext ctx{comm, sparams, system, out, root};
-            run_on_all_ranks(stage, ctx);
-            out.finish();
-            const double seconds =
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-            if (root)
-              {
-                record_time(dir, step.name, seconds);
-                std::cout << "cocoa: stage " << step.name << " done in "
-                          << Progress::format_duration(seconds) << std::endl;
-              }
-          }
-
-        clear_interrupt_record();
-        if (root)
-          {
-            std::error_code ec;
-            fs::remove(interrupted, ec); // every stage this run reached is complete
-            const std::string summary = dir + "/report/summary.json";
-            std::cout << "cocoa: summary of " << dir << "\n";
-            if (fs::exists(summary))
-              std::cout << summary_text(summary);
-            if (fs::exists(dir + "/report/index.html"))
-              std::cout << "  report                           " << dir << "/report/index.html\n";
-            // The last run of each stage (skipped stages keep their time).
-            if (fs::exists(dir + "/pipeline_timing.csv"))
-              std::cout << "  stage wall times (last run)      " << stage_times(dir) << "\n";
-            std::cout << "cocoa: finished in "
-                      << Progress::format_duration(
-                           std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-                             .count())
-                      << std::endl;
-          }
-        return 0;
+        if (print_information(cl, prm, "cocoa", print_help, root))
+          return 0;
+        return run_pipeline(cl, prm, comm, root);
       }
     catch (const InputError &e)
       {

@@ -20,6 +20,12 @@ cocoa_script_test(NAME coupling.report
   COMMAND ${COCOA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_report.py
           ${CMAKE_CURRENT_BINARY_DIR}/output/tiny_pipeline/report)
 set_tests_properties(coupling.report PROPERTIES FIXTURES_REQUIRED tiny_pipeline)
+# Its report draws DART's observations over the light curves and tabulates
+# the residuals, equal to those of its light curve (issue 18; doc/observations.md).
+cocoa_script_test(NAME coupling.report_observations
+  COMMAND ${COCOA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_report_observations.py
+          ${CMAKE_CURRENT_BINARY_DIR}/output/tiny_pipeline)
+set_tests_properties(coupling.report_observations PROPERTIES FIXTURES_REQUIRED tiny_pipeline)
 
 # Issue 15, item 5: that run's report/summary.json (lofted mass, escape
 # fraction, optical depths, peak brightening, ...) against its reference

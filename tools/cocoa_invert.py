@@ -7,6 +7,7 @@ usage: tools/cocoa_invert.py GRID_DIR [--law fixed|single|broken] [--prior log|l
                              [--lofted-range 3,9.5] [--crater-range 5,9.5]
                              [--walkers 32] [--steps 3000] [--seed 1] [--out DIR]
                              [--model-error-mag 0.1 --model-error-rate 0.01 --model-error-days 1]
+       tools/cocoa_invert.py GRID_DIR --check [--check-masses 8,7]
 
 GRID_DIR holds one folder per speed scale k, k_<k>/photometry/particle_flux.h5
 (tools/make-inversion-grid writes them from a pipeline run), and
@@ -139,9 +140,14 @@ def bracket(logk, x):
 
 
 def interp_pair(a, b, t):
-    """Log-linear interpolation between positive arrays a (t = 0) and b (t = 1)."""
-    a, b = np.maximum(a, 1e-300), np.maximum(b, 1e-300)
-    return np.exp((1 - t) * np.log(a) + t * np.log(b))
+    """Log-linear interpolation between non-negative arrays a (t = 0) and b
+    (t = 1); linear where either is zero (no dust of that population left in
+    the aperture in one of the runs: its logarithm would drive the flux to
+    zero over the whole interval)."""
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    both = (a > 0) & (b > 0)
+    log = np.exp((1 - t) * np.log(np.where(both, a, 1)) + t * np.log(np.where(both, b, 1)))
+    return np.where(both, log, (1 - t) * a + t * b)
 
 
 def interp_log(logk, values, x):
@@ -251,10 +257,15 @@ def main():
     ap.add_argument("--steps", type=int, default=3000)
     ap.add_argument("--burn", type=int, default=1000)
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--stuck-dlogp", type=float, default=10.0,
+                    help="drop a walker whose median log posterior after the burn-in lies more than this below the best "
+                         "walker's (stuck in a poorer local mode, which the ensemble's moves cannot leave)")
     ap.add_argument("--model-error-mag", type=float, default=0.1, help="model error of a brightening [mag]")
     ap.add_argument("--model-error-rate", type=float, default=0.01, help="model error of a fading rate [mag/d]")
     ap.add_argument("--model-error-days", type=float, default=1.0, help="model error of the return time [d]")
     ap.add_argument("--check", action="store_true", help="compare the shortcut with each grid run's full photometry, then stop")
+    ap.add_argument("--check-masses", help="with --check: the masses log10 M_lofted,log10 M_crater [kg] at which the "
+                    "interpolation's error on the observables is measured (default: the runs' own)")
     ap.add_argument("--out", help="write posterior.json and posterior.png here")
     a = ap.parse_args()
     for name in ("lofted_range", "crater_range"):
@@ -270,7 +281,15 @@ def main():
     g = Grid(a.grid, run_law)
     o = obs.read_observations(a.observations)
     if a.check:
-        return check(g, run_law, o)
+        masses = None
+        if a.check_masses:
+            try:
+                masses = tuple(10 ** float(x) for x in a.check_masses.split(","))
+            except ValueError:
+                masses = ()
+            if len(masses) != 2:
+                ap.error(f"--check-masses = '{a.check_masses}': expected LOFTED,CRATER (log10 kg)")
+        return check(g, run_law, o, masses)
     post = Posterior(g, o, a)
     import emcee
     rng = np.random.default_rng(a.seed)
@@ -279,8 +298,10 @@ def main():
     np.random.seed(a.seed)  # emcee draws its moves from numpy's global generator
     sampler = emcee.EnsembleSampler(a.walkers, ndim, post)
     sampler.run_mcmc(p0, a.steps, progress=False)
-    chain = sampler.get_chain(discard=a.burn, flat=True)
-    lnp = sampler.get_log_prob(discard=a.burn, flat=True)
+    walkers_lnp = sampler.get_log_prob(discard=a.burn)  # [step, walker]
+    stuck = stuck_walkers(walkers_lnp, a.stuck_dlogp)
+    chain = sampler.get_chain(discard=a.burn)[:, ~stuck, :].reshape(-1, ndim)
+    lnp = walkers_lnp[:, ~stuck].reshape(-1)
     best = chain[np.argmax(lnp)]
     try:
         tau = sampler.get_autocorr_time(discard=a.burn, quiet=True)
@@ -295,6 +316,7 @@ def main():
     h95 = float(s["layer_thickness_m"]) * M95 / float(s["lofted_mass_kg"])
     out = {"prior": a.prior, "law": a.law, "walkers": a.walkers, "steps": a.steps, "burn": a.burn, "seed": a.seed,
            "model_errors": post.err, "acceptance": float(np.mean(sampler.acceptance_fraction)),
+           "stuck_walkers_dropped": int(stuck.sum()), "stuck_dlogp": a.stuck_dlogp,
            "autocorrelation_steps": [float(x) for x in tau],
            "parameters": {n: {"p2.5": q(chain[:, i], 2.5), "p50": q(chain[:, i], 50), "p97.5": q(chain[:, i], 97.5),
                               "p95": q(chain[:, i], 95), "best": float(best[i]), "prior": [float(post.lo[i]), float(post.hi[i])]}
@@ -304,7 +326,7 @@ def main():
            "layer_thickness_note": "the run's regolith layer times M_95 / the run's lofted mass (same shaken area, lofted fraction and cohesion)",
            "best_fit_residuals": post.predict(best)}
     print(f"posterior ({a.law} size law, {a.prior} prior on the masses, {a.walkers} walkers x {a.steps} steps, burn {a.burn}; "
-          f"acceptance {out['acceptance']:.2f}; autocorrelation {', '.join(f'{x:.0f}' for x in tau)} steps):")
+          f"acceptance {out['acceptance']:.2f}; autocorrelation {', '.join(f'{x:.0f}' for x in tau)} steps; {out['stuck_walkers_dropped']} of {a.walkers} walkers dropped as stuck, median log posterior more than {a.stuck_dlogp:g} below the best):")
     for n, v in out["parameters"].items():
         print(f"  {n:28s} median {v['p50']:.3g}  95 % interval {v['p2.5']:.3g} .. {v['p97.5']:.3g}  best {v['best']:.3g}")
     chi2 = post.chi2(best)
@@ -341,7 +363,16 @@ def main():
     return 0
 
 
-def check(g, run_law, observations=None):
+def stuck_walkers(lnp, dlogp):
+    """Walkers (columns of lnp [step, walker], the log posterior after the
+    burn-in) whose median lies more than dlogp below the best walker's
+    median: stuck in a poorer local mode. Their samples are not the
+    posterior's (their weight relative to the best is below exp(-dlogp))."""
+    med = np.median(lnp, axis=0)
+    return med < med.max() - dlogp
+
+
+def check(g, run_law, observations=None, masses=None):
     """The shortcut's error: each grid run's thin, reweighted light curve
     (its own masses and law) against its full photometry (slab cells,
     nucleus dimmed), per aperture: the largest difference of the brightening."""
@@ -372,21 +403,31 @@ def check(g, run_law, observations=None):
         keep = [i for i in range(len(g.k)) if i != j]
         pred = interp_log(g.logk[keep], np.einsum("kaei->kae", g.flux[keep][:, :, :, g.pop[0]]), g.logk[j])
         true = np.einsum("aei->ae", g.flux[j][:, :, g.pop[0]])
-        dm = 2.5 * np.abs(np.log10(np.maximum(pred, 1e-300) / np.maximum(true, 1e-300)))
-        dm = dm[:, g.days >= 1]
+        late = g.days >= 1
+        both = (pred[:, late] > 0) & (true[:, late] > 0)
+        dm = 2.5 * np.abs(np.log10(pred[:, late][both] / true[:, late][both])) if both.any() else np.zeros(1)
+        # where the run or its prediction has no lofted dust in the aperture, the flux
+        # the other gives, as a fraction of the crater ejecta's there
+        crater_late = np.einsum("aei->ae", g.flux_crater)[:, late]
+        odd = ~both & ((pred[:, late] > 0) | (true[:, late] > 0))
+        frac = float(np.max(np.abs(pred[:, late] - true[:, late])[odd] / crater_late[odd])) if odd.any() else 0.0
         print(f"interpolation in k: the k = {g.k[j]:g} run predicted from its neighbours: lofted dust flux off by up to {dm.max():.2f} mag "
-              f"(median {np.median(dm):.2f}) after 1 d")
+              f"(median {np.median(dm):.2f}) after 1 d where both have lofted dust in the aperture ({int(both.sum())} of {both.size} "
+              f"aperture-epochs); {int(odd.sum())} where only one has, there off by at most {frac:.2g} of the crater ejecta's flux")
         if observations is not None:
             # the fitted quantities themselves, the run's masses and law: interpolated lofted flux vs the run's own
-            crater = np.einsum("aei->ae", g.flux_crater)
-            true_obs = obs.residuals(observations, g.curves(true + crater))
-            pred_obs = obs.residuals(observations, g.curves(pred + crater))
+            # at the masses asked for (the fluxes scale with them: reweighting is exact for masses)
+            fl, fc = (1.0, 1.0) if masses is None else (masses[0] / g.sampled[0], masses[1] / g.sampled[1])
+            crater = fc * np.einsum("aei->ae", g.flux_crater)
+            true_obs = obs.residuals(observations, g.curves(fl * true + crater))
+            pred_obs = obs.residuals(observations, g.curves(fl * pred + crater))
             diffs = []
             for t_, p_ in zip(true_obs, pred_obs):
                 d = p_["model"] - t_["model"]
                 diffs.append(f"{t_['id']} {d:+.3g}" if math.isfinite(d) else f"{t_['id']} -")
                 worst_obs[t_["id"]] = max(worst_obs.get(t_["id"], 0), abs(d) if math.isfinite(d) else math.inf)
-            print("    its observables, interpolated - own (lofted and crater at the run's masses): " + ", ".join(diffs))
+            at = "the run's masses" if masses is None else f"M_L {masses[0]:.3g} kg, M_C {masses[1]:.3g} kg"
+            print(f"    its observables, interpolated - own (lofted and crater at {at}): " + ", ".join(diffs))
     print(f"largest thin-shortcut error {worst:.3f} mag")
     print("largest thin-shortcut error of each observable: " + ", ".join(f"{k} {v:.3g}" for k, v in worst_thin.items()))
     if worst_obs:

@@ -10,7 +10,12 @@
 2. Masses: twice the lofted mass is twice the flux; the crater population
    is added separately.
 3. The speed axis: log-linear interpolation between two grid runs returns
-   each run at its own k and the geometric mean half-way (in log k).
+   each run at its own k and the geometric mean half-way (in log k);
+   where one run has no flux (its dust gone from the aperture) it is
+   linear: half of the other run's half-way, each run at its own end.
+4. Stuck walkers: of four walkers' log posteriors, the one whose median
+   lies 60 below the best walker's is dropped at a threshold of 10, none
+   at 100.
 """
 import math, os, sys
 
@@ -58,5 +63,13 @@ check(abs((Fc - F_old) / F_old - 1) < 0.05, f"crater grains of the same mass and
 for k, f in ((0.5, 1), (2.0, 4), (1.0, 2)):
     Fk = g.dust_flux((1e6, 0), math.log(k), old)[0, 0]
     check(abs(Fk / F_old - f) < 1e-9, f"speed scale {k:g}: x{Fk / F_old:.6g} (expected {f})")
+a, b = np.array([0.0, 2.0, 0.0]), np.array([2.0, 8.0, 0.0])
+mid = ci.interp_pair(a, b, 0.5)
+check(np.allclose(mid, [1.0, 4.0, 0.0], rtol=1e-12, atol=0), f"half-way between (0, 2, 0) and (2, 8, 0): {mid} (linear, geometric, zero)")
+check(np.allclose(ci.interp_pair(a, b, 0.0), a, atol=0) and np.allclose(ci.interp_pair(a, b, 1.0), b, atol=0),
+      "each end returns its own run, zeros included")
+lnp = np.array([[-30.0, -29.0, -90.0, -31.0], [-30.5, -29.5, -91.0, -40.0], [-29.5, -30.0, -89.0, -30.0]])
+check(list(ci.stuck_walkers(lnp, 10.0)) == [False, False, True, False], f"stuck walkers at 10: {ci.stuck_walkers(lnp, 10.0)}")
+check(not ci.stuck_walkers(lnp, 100.0).any(), "none stuck at 100")
 if failures:
     sys.exit(f"{len(failures)} failure(s)")

@@ -141,6 +141,8 @@ def model_value(obs, curve):
         if len(t) == 0:
             return math.nan
         k = int(np.argmax(b))
+        if not b[k] >= obs["level_mag"]:
+            return math.nan  # never brighter than the level: no return to time
         for i in range(k + 1, len(t)):
             if b[i] < obs["level_mag"]:
                 # linear between the last epoch above the level and this one
@@ -160,8 +162,11 @@ def residuals(observations, curves):
         z = r / o["uncertainty"] if o["uncertainty"] > 0 else math.nan
         note = "" if c is not None else f"no model light curve in a {o['aperture_arcsec']:g}\" aperture"
         if c is not None and not math.isfinite(m):
-            note = ("the model does not fade below the level within its epochs"
-                    if o["quantity"] == "return_time" else "too few model epochs in the window")
+            note = "too few model epochs in the window"
+            if o["quantity"] == "return_time":
+                b = -np.asarray(c[o["compared_with"]], float)
+                note = ("the model never brightens above the level"
+                        if not np.nanmax(b) >= o["level_mag"] else "the model does not fade below the level within its epochs")
         out.append(dict(id=o["id"], quantity=o["quantity"], aperture_arcsec=o["aperture_arcsec"],
                         observed=o["value"], uncertainty=o["uncertainty"], unit=o["unit"],
                         model=m, residual=r, z=z, source=o["source"], note=note))

@@ -10,7 +10,8 @@ residuals of a light curve against them.
 3. Residuals of a light curve built by hand: brightening -2.5 + 0.1 t mag
    (t in days) and dust magnitude 10 + 0.1 t: peak 2.5 mag (at the window's
    first epoch), back below 0.1 mag at t = 24 d, fading 0.1 mag/d; a
-   missing aperture is reported, not invented.
+   missing aperture is reported, not invented; a curve never brighter than
+   the 0.1 mag level has no return time (not one extrapolated backwards).
 """
 import csv, math, os, subprocess, sys, tempfile
 
@@ -84,6 +85,10 @@ check(math.isnan(res2["peak_13.6"]["model"]) and "13.6" in res2["peak_13.6"]["no
 flat = dict(curve, delta_mag=-2.5 + 0 * t)
 res3 = {x["id"]: x for x in obs.residuals(o, {13.6: flat})}
 check(math.isnan(res3["return_13.6"]["model"]), "never back: " + res3["return_13.6"]["note"])
+faint = dict(curve, delta_mag=-0.05 + 0.001 * t)
+res4 = {x["id"]: x for x in obs.residuals(o, {13.6: faint})}
+check(math.isnan(res4["return_13.6"]["model"]) and "never brightens above" in res4["return_13.6"]["note"],
+      f"never above the 0.1 mag level (peak 0.05 mag): no return time ({res4['return_13.6']['model']}): " + res4["return_13.6"]["note"])
 
 if failures:
     sys.exit(f"{len(failures)} failure(s)")

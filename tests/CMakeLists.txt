@@ -91,3 +91,10 @@ if(COCOA_CLANG_FORMAT)
 else()
   message(WARNING "cocoa: clang-format not found; the test tools.format is not registered")
 endif()
+
+# Every app's declared defaults pinned, entry by entry (issue 15, item 3: a
+# struct default bound to its entry that moves fails here; run hashes hang on
+# these texts). Regenerate with tools/update-references BUILD -R tools.print_parameters.
+cocoa_script_test(NAME tools.print_parameters LABELS quick reference
+  COMMAND ${COCOA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_print_parameters.py
+          ${CMAKE_BINARY_DIR}/bin ${CMAKE_CURRENT_SOURCE_DIR}/tools/print_parameters.expected)

@@ -12,6 +12,9 @@ same."""
 import json, os, subprocess, sys
 import h5py, numpy as np
 
+sys.path.insert(0, os.path.join(os.environ["COCOA_SOURCE"], "tests", "tools"))
+from expectations import expect, finish  # noqa: E402
+
 bin_dir, src = os.environ["COCOA_BIN"], os.environ["COCOA_SOURCE"]
 mpirun = os.environ.get("COCOA_MPIEXEC", "mpirun")
 prm = f"{src}/tests/wave/prm/small.prm"
@@ -19,13 +22,8 @@ SETS = ["Wave/Material/Rheology=elastoplastic", "Wave/Attenuation/Model=constant
         "Wave/Attenuation/Qp=20", "Wave/Attenuation/Qs=10",
         "Wave/Source/Model=projectile contact", "Wave/Output/Snapshot interval=0"]
 EVERY = 7  # steps between the rows of the second run
-failures = []
 
 
-def expect(what, ok):
-    print(("ok  " if ok else "FAIL") + " " + what)
-    if not ok:
-        failures.append(what)
 
 
 def run(out, *extra):
@@ -71,7 +69,6 @@ with h5py.File("energy_every_sample/surface_history.h5", "r") as a, \
                                                          "acceleration"]))
 for key in ["energy_source_work_J", "energy_balance_error_J", "final_discrete_energy_J"]:
     expect(f"wave_summary.json {key} equal ({s_a[key]!r})", s_a[key] == s_b[key])
-if failures:
-    sys.exit("FAILED: " + "; ".join(failures))
+finish()
 print(f"ok: Energy interval = {EVERY} dt: {len(steps_b)} of {n_steps} rows, each the "
       f"default's, budget closes to {worst:.1e}")

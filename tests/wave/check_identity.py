@@ -33,18 +33,13 @@ MPI = os.environ.get("COCOA_MPIEXEC") or "mpirun"
 PRM = os.path.join(SRC, "tests/wave/prm/small.prm")
 sys.path.insert(0, os.path.join(SRC, "tests", "tools"))
 from mpi_kill import kill_all  # noqa: E402
+from expectations import expect, finish  # noqa: E402
 
 SETS = ["Wave/Time stepping/End time=1.2"]
 PERIODIC = ["Wave/Checkpoint/Interval=0.1"]
 OTHER = ["Wave/Checkpoint/Interval=0.25", "Wave/Time stepping/Progress interval=0.5"]
-failures = []
 
 
-def expect(what, ok, detail=""):
-    print(("ok  " if ok else "FAIL") + f" {what}" + ("" if ok or not detail else f"\n{detail[-3000:]}"),
-          flush=True)
-    if not ok:
-        failures.append(what)
 
 
 def command(out, *sets, overwrite=False):
@@ -118,6 +113,5 @@ rc, log = run(out, *PERIODIC, physics, overwrite=True)
 expect("a changed physical entry with --overwrite: completes from the start (the checkpoint of "
        "other physics not used)", rc == 0 and "resuming from" not in log, log)
 
-if failures:
-    sys.exit(f"FAIL ({len(failures)}): " + "; ".join(failures))
+finish()
 print("wave.identity: passed")

@@ -10,6 +10,9 @@ memory-variable state). Small case, 2 ranks."""
 import json, os, subprocess, sys
 import h5py, numpy as np
 
+sys.path.insert(0, os.path.join(os.environ["COCOA_SOURCE"], "tests", "tools"))
+from expectations import expect, finish  # noqa: E402
+
 bin_dir, src = os.environ["COCOA_BIN"], os.environ["COCOA_SOURCE"]
 mpirun = os.environ.get("COCOA_MPIEXEC", "mpirun")
 prm = f"{src}/tests/wave/prm/small.prm"
@@ -20,13 +23,8 @@ VARIANTS = {
                       "Wave/Source/Model=projectile contact"],
 }
 END, LONGER, DT, EVERY = 0.3, 0.4, 0.02, 3  # s, s, s, steps: 15 and 20 steps
-failures = []
 
 
-def expect(what, ok):
-    print(("ok  " if ok else "FAIL") + " " + what)
-    if not ok:
-        failures.append(what)
 
 
 def run(out, end, sets):
@@ -70,6 +68,5 @@ for name, sets in VARIANTS.items():
         expect(f"{name}: the cross-sections equal the longer run's bit for bit",
                np.array_equal(sec["radial_velocity"][:], sec_long["radial_velocity"][:],
                               equal_nan=True))  # (NaN outside the body)
-if failures:
-    sys.exit("FAILED: " + "; ".join(failures))
+finish()
 print("ok: the record reaches the end time and its last sample is the longer run's")

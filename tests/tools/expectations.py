@@ -1,0 +1,18 @@
+"""The ok / FAIL lines of the script tests: `expect` prints one and records a
+failure; `finish` exits non-zero naming every failure (import it from
+tests/tools, as mpi_kill)."""
+import sys
+
+failures = []
+
+
+def expect(what, ok, detail=""):
+    print(("ok  " if ok else "FAIL") + f" {what}" + ("" if ok or not detail else f"\n{detail[-3000:]}"),
+          flush=True)
+    if not ok:
+        failures.append(what)
+
+
+def finish():
+    if failures:
+        sys.exit(f"FAILED ({len(failures)}): " + "; ".join(failures))

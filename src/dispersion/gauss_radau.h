@@ -120,6 +120,37 @@ namespace cocoa::dispersion
     {
       if (!(std::fabs(dt) >= set.min_step))
         dt = std::copysign(set.min_step, dt);
+      double     scale  = 0;
+      const Vec3 a0     = start(f, t, x, v, dt, rec, scale);
+      double     max_a  = scale;
+      rec.noise         = correct(f, a0, rec, scale, max_a);
+      double     next   = next_step(rec.b, max_a, dt);
+      const bool forced = std::fabs(dt) <= set.min_step;
+      if (forced)
+        ++forced_steps;
+      if (std::fabs(next) < set.safety * std::fabs(dt) && !forced)
+        {
+          reject(rec.b, next, dt);
+          return false;
+        }
+      next = std::fmin(std::fabs(next), std::fabs(dt) / set.safety);
+      next = std::fmax(next, set.min_step) * (dt < 0 ? -1 : 1);
+      advance(rec.b, a0, dt, t, x, v);
+      predict(rec.b, next / dt);
+      dt = next;
+      return true;
+    }
+
+  private:
+    // The parts of step, always inlined: compiled into it, the
+    // floating-point contractions (FMA) are those of the code written inline.
+
+    /// The step's start in @p rec (state, environments at the nodes, the
+    /// initial polynomial); returns a0, its force scale in @p scale.
+    [[gnu::always_inline]] inline Vec3
+    start(const Force &f, double t, const Vec3 &x, const Vec3 &v, double dt, RadauStep<Env> &rec,
+          double &scale)
+    {
       const auto &h = tab.h;
       rec.t0        = t;
       rec.dt        = dt;
@@ -127,11 +158,19 @@ namespace cocoa::dispersion
       rec.v0        = v;
       for (int n = 0; n < 8; ++n)
         rec.node_env[n] = f.environment(t + h[n] * dt);
-      double     scale = 0;
-      const Vec3 a0    = f.acceleration(rec.node_env[0], x, scale);
-      rec.a0           = a0;
-      rec.node_x[0]    = x;
+      const Vec3 a0 = f.acceleration(rec.node_env[0], x, scale);
+      rec.a0        = a0;
+      rec.node_x[0] = x;
+      return a0;
+    }
 
+    /// Predictor-corrector iterations of rec.b from the prediction (or
+    /// zero); @p max_a the largest force scale met. Returns the last change
+    /// of b6, its round-off floor.
+    [[gnu::always_inline]] inline double
+    correct(const Force &f, const Vec3 &a0, RadauStep<Env> &rec, double &scale, double &max_a)
+    {
+      const auto          &h = tab.h;
       std::array<Vec3, 7> &b = rec.b;
       std::array<Vec3, 7>  g;
       if (have_prediction)
@@ -145,7 +184,6 @@ namespace cocoa::dispersion
             g[k] += tab.d[k][j] * b[j];
         }
 
-      double max_a    = scale;
       double last_err = HUGE_VAL;
       double noise    = 0; // last change of b6: its round-off floor
       for (int it = 0; it < set.max_iterations; ++it)
@@ -172,13 +210,17 @@ namespace cocoa::dispersion
             break;
           last_err = err;
         }
+      return noise;
+    }
 
-      // IAS15's step criterion: the size of the last term relative to the
-      // force scale. When it
-      // is below what the force's round-off alone produces (relative
-      // precision times the noise gain of b6), the truncation error cannot
-      // be resolved and the step is not shortened for it.
-      rec.noise          = noise;
+    /// The next step size after @p dt from IAS15's criterion: the size of
+    /// the last term relative to the force scale @p max_a. When it is below
+    /// what the force's round-off alone produces (relative precision times
+    /// the noise gain of b6), the truncation error cannot be resolved and
+    /// the step is not shortened for it.
+    [[gnu::always_inline]] inline double
+    next_step(const std::array<Vec3, 7> &b, double max_a, double dt) const
+    {
       const bool   noisy = max_abs(b[6]) < set.force_precision * tab.noise_gain * max_a;
       const double rel   = (max_a > 0 && !noisy) ? max_abs(b[6]) / max_a : 0.0;
       double       next;
@@ -188,24 +230,26 @@ namespace cocoa::dispersion
         next = dt / set.safety;
       if (!std::isfinite(next))
         next = dt * set.safety;
-      const bool forced = std::fabs(dt) <= set.min_step;
-      if (forced)
-        ++forced_steps;
-      if (std::fabs(next) < set.safety * std::fabs(dt) && !forced)
-        {
-          // Rejected: the next attempt starts from the rescaled polynomial.
-          const double r = next / dt;
-          double       p = r;
-          for (int k = 0; k < 7; ++k, p *= r)
-            predicted[k] = p * b[k];
-          have_prediction = true;
-          dt              = next;
-          return false;
-        }
-      next = std::fmin(std::fabs(next), std::fabs(dt) / set.safety);
-      next = std::fmax(next, set.min_step) * (dt < 0 ? -1 : 1);
+      return next;
+    }
 
-      // Advance with compensated summation.
+    /// Rejected: the next attempt, of step @p next, starts from the rescaled
+    /// polynomial.
+    [[gnu::always_inline]] inline void
+    reject(const std::array<Vec3, 7> &b, double next, double &dt)
+    {
+      const double r = next / dt;
+      double       p = r;
+      for (int k = 0; k < 7; ++k, p *= r)
+        predicted[k] = p * b[k];
+      have_prediction = true;
+      dt              = next;
+    }
+
+    /// Advances (@p t, @p x, @p v) by @p dt with compensated summation.
+    [[gnu::always_inline]] inline void
+    advance(const std::array<Vec3, 7> &b, const Vec3 &a0, double dt, double &t, Vec3 &x, Vec3 &v)
+    {
       Vec3 sx, sv;
       for (int k = 6; k >= 0; --k)
         {
@@ -222,9 +266,13 @@ namespace cocoa::dispersion
         ct              = (tn - t) - y;
         t               = tn;
       }
+    }
 
-      // Predict the next polynomial: a(1 + r s) re-expanded in s.
-      const double r = next / dt;
+    /// Predicts the next polynomial, of step r dt: a(1 + r s) re-expanded
+    /// in s.
+    [[gnu::always_inline]] inline void
+    predict(const std::array<Vec3, 7> &b, double r)
+    {
       for (int k = 0; k < 7; ++k)
         {
           Vec3 sum;
@@ -233,11 +281,8 @@ namespace cocoa::dispersion
           predicted[k] = std::pow(r, k + 1) * sum;
         }
       have_prediction = true;
-      dt              = next;
-      return true;
     }
 
-  private:
     static void
     kahan(Vec3 &sum, const Vec3 &add, Vec3 &comp)
     {

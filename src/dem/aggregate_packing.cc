@@ -474,6 +474,34 @@ namespace cocoa::dem
       out.grains = p;
       return r;
     }
+
+    /// 6. The packing's properties in @p out.info, and their log line.
+    void
+    record(Packing &out, const AtRest &rest, const ContactSettings &real, double soft_factor,
+           double n0, int stage, const SelfGravity &gravity, bool verbose)
+    {
+      const AggregateProperties &a = rest.a;
+      out.info                     = {{"n_cloud", n0},
+                                      {"n_grains", double(a.n)},
+                                      {"mass_kg", a.mass},
+                                      {"outer_radius_m", a.outer_radius},
+                                      {"gyration_radius_m", a.gyration_radius},
+                                      {"packing_fraction", a.packing_fraction},
+                                      {"normal_stiffness_n_m", real.normal_stiffness},
+                                      {"young_modulus_pa", real.young},
+                                      {"collapse_stiffness_factor", soft_factor},
+                                      {"stages", double(stage)},
+                                      {"kinetic_energy_j", rest.e_kin},
+                                      {"potential_energy_j", rest.e_pot},
+                                      {"gravity_evaluations", double(gravity.evaluations())}};
+      if (verbose)
+        std::cout << "packing: aggregate of " << a.n << " grains, mass " << a.mass
+                  << " kg, outer radius " << a.outer_radius << " m, gyration radius x sqrt(5/3) "
+                  << a.gyration_radius << " m, packing fraction " << a.packing_fraction
+                  << "; kinetic energy " << rest.e_kin << " J before zeroing, potential energy "
+                  << rest.e_pot << " J; " << out.steps << " steps, " << gravity.evaluations()
+                  << " gravity evaluations" << std::endl;
+    }
   } // namespace
 
   Packing
@@ -533,30 +561,11 @@ namespace cocoa::dem
     steps += sim->step();
 
     // 6. At rest, centred.
-    const AtRest               rest = at_rest(*sim, gravity, R, out);
-    const AggregateProperties &a    = rest.a;
-    out.hash                        = c.packing_hash;
-    out.density                     = rho;
-    out.steps                       = steps;
-    out.info                        = {{"n_cloud", n0},
-                                       {"n_grains", double(a.n)},
-                                       {"mass_kg", a.mass},
-                                       {"outer_radius_m", a.outer_radius},
-                                       {"gyration_radius_m", a.gyration_radius},
-                                       {"packing_fraction", a.packing_fraction},
-                                       {"normal_stiffness_n_m", real.normal_stiffness},
-                                       {"young_modulus_pa", real.young},
-                                       {"collapse_stiffness_factor", collapse.soft_factor},
-                                       {"stages", double(stage)},
-                                       {"kinetic_energy_j", rest.e_kin},
-                                       {"potential_energy_j", rest.e_pot},
-                                       {"gravity_evaluations", double(gravity.evaluations())}};
-    if (verbose)
-      log << "packing: aggregate of " << a.n << " grains, mass " << a.mass << " kg, outer radius "
-          << a.outer_radius << " m, gyration radius x sqrt(5/3) " << a.gyration_radius
-          << " m, packing fraction " << a.packing_fraction << "; kinetic energy " << rest.e_kin
-          << " J before zeroing, potential energy " << rest.e_pot << " J; " << steps << " steps, "
-          << gravity.evaluations() << " gravity evaluations" << std::endl;
+    const AtRest rest = at_rest(*sim, gravity, R, out);
+    out.hash          = c.packing_hash;
+    out.density       = rho;
+    out.steps         = steps;
+    record(out, rest, real, collapse.soft_factor, n0, stage, gravity, verbose);
     return out;
   }
 } // namespace cocoa::dem

@@ -53,6 +53,21 @@ namespace cocoa
     bool writes_output = true;
   };
 
+  /// Sets the checks of @p s from one reader, @p read(p, system, inputs),
+  /// that parses and checks the stage's entries and, if @p inputs, its
+  /// input files: check() with them, check_parameters() without.
+  template <class Read>
+  void
+  check_by(Stage &s, Read read)
+  {
+    s.check = [read](const Parameters &p, const System &system) {
+      read(p, system, true);
+    };
+    s.check_parameters = [read](const Parameters &p, const System &system) {
+      read(p, system, false);
+    };
+  }
+
   /// Declare the entries every executable has (System, Output directory).
   void
   declare_common(ParameterHandler &prm, const std::string &default_output);

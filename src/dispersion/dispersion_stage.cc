@@ -343,12 +343,7 @@ namespace cocoa::dispersion
                     "number of ranks and with or without a resume. One thread "
                     "per rank.";
     s.declare     = declare_parameters;
-    s.check       = [](const Parameters &p, const System &sys) {
-      parse(p, sys);
-    };
-    s.check_parameters = [](const Parameters &p, const System &sys) {
-      parse(p, sys, false);
-    };
+    check_by(s, [](const Parameters &p, const System &sys, bool inputs) { parse(p, sys, inputs); });
     s.run = run;
     return s;
   }

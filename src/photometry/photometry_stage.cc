@@ -597,12 +597,9 @@ namespace cocoa::photometry
     s.parallelism = "serial: rank 0 does the work (other ranks wait); the cost is "
                     "a few seconds per snapshot.";
     s.declare     = declare_parameters;
-    s.check       = [](const Parameters &p, const System &sys) {
-      read_settings(p, sys);
-    };
-    s.check_parameters = [](const Parameters &p, const System &sys) {
-      read_settings(p, sys, false);
-    };
+    check_by(s, [](const Parameters &p, const System &sys, bool inputs) {
+      read_settings(p, sys, inputs);
+    });
     s.run = run;
     return s;
   }

@@ -1,14 +1,9 @@
-cocoa_unit_test(NAME system SOURCES test_system.cc LIBS cocoa_common)
-cocoa_unit_test(NAME parameters SOURCES test_parameters.cc LIBS cocoa_common)
-# Issue 15, item 3: entries declared once and bound to their fields.
-cocoa_unit_test(NAME parameter_binding SOURCES test_parameter_binding.cc LIBS cocoa_common)
-cocoa_unit_test(NAME io SOURCES test_io.cc LIBS cocoa_common)
-cocoa_unit_test(NAME provenance SOURCES test_provenance.cc LIBS cocoa_common)
-cocoa_unit_test(NAME integrity SOURCES test_integrity.cc LIBS cocoa_common)
-cocoa_unit_test(NAME progress SOURCES test_progress.cc LIBS cocoa_common)
-cocoa_unit_test(NAME xdmf SOURCES test_xdmf.cc LIBS cocoa_common)
-cocoa_unit_test(NAME kernels_shared SOURCES test_kernels_shared.cc LIBS cocoa_common)
-cocoa_unit_test(NAME time_loop SOURCES test_time_loop.cc LIBS cocoa_common)
+# The common layer's unit tests, test_NAME.cc each (parameter_binding:
+# issue 15, item 3, entries declared once and bound to their fields).
+foreach(_t system parameters parameter_binding io provenance integrity progress xdmf kernels_shared
+        time_loop)
+  cocoa_unit_test(NAME ${_t} SOURCES test_${_t}.cc LIBS cocoa_common)
+endforeach()
 
 # tools/cocoapy, the readers of every tools/ script.
 cocoa_script_test(NAME tools.cocoapy COMMAND ${COCOA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_cocoapy.py)

@@ -10,10 +10,13 @@
 
 #include <gtest/gtest.h>
 
+#include "../common/input_error.h"
+
 #include <filesystem>
 #include <fstream>
 
 using namespace cocoa;
+using cocoa::testing::input_error_of;
 namespace fs = std::filesystem;
 
 TEST(Sha256, StandardExamples)
@@ -71,22 +74,6 @@ namespace
         f.put(c);
       }
   }
-
-  /// The message of the InputError @p read throws ("" if none).
-  template <typename F>
-  std::string
-  error_of(F read)
-  {
-    try
-      {
-        read();
-      }
-    catch (const InputError &e)
-      {
-        return e.what();
-      }
-    return "";
-  }
 } // namespace
 
 TEST(Integrity, FinishedStageRecordsChecksums)
@@ -98,9 +85,9 @@ TEST(Integrity, FinishedStageRecordsChecksums)
   EXPECT_EQ(sums[0].second, file_checksum("integrity_ok/table.csv"));
   EXPECT_EQ(sums[0].second.rfind("sha256:", 0), 0u);
   // Intact files read.
-  EXPECT_EQ(error_of([] { CsvTable("integrity_ok/table.csv"); }), "");
-  EXPECT_EQ(error_of([] { H5Reader("integrity_ok/data.h5").read("x"); }), "");
-  EXPECT_EQ(error_of([] { read_flat_json("integrity_ok/summary.json"); }), "");
+  EXPECT_EQ(input_error_of([] { CsvTable("integrity_ok/table.csv"); }), "");
+  EXPECT_EQ(input_error_of([] { H5Reader("integrity_ok/data.h5").read("x"); }), "");
+  EXPECT_EQ(input_error_of([] { read_flat_json("integrity_ok/summary.json"); }), "");
 }
 
 TEST(Integrity, ChangedFilesStopTheReader)
@@ -118,7 +105,7 @@ TEST(Integrity, ChangedFilesStopTheReader)
   for (const char *name : {"table.csv", "data.h5", "summary.json"})
     {
       const std::string path = std::string("integrity_bad/") + name;
-      const std::string msg  = error_of([&] {
+      const std::string msg  = input_error_of([&] {
         if (fs::path(path).extension() == ".csv")
           CsvTable t(path);
         else if (fs::path(path).extension() == ".h5")
@@ -138,11 +125,11 @@ TEST(Integrity, UnfinishedStagesAndOtherFilesAreNotChecked)
   // A stage still running records no checksums: its files are not checked.
   finished_stage("integrity_running", false);
   std::ofstream("integrity_running/table.csv") << "time_s,value_m\n0.5,0.002\n";
-  EXPECT_EQ(error_of([] { CsvTable("integrity_running/table.csv"); }), "");
+  EXPECT_EQ(input_error_of([] { CsvTable("integrity_running/table.csv"); }), "");
   // A file no manifest lists (given by the user) is not checked either.
   finished_stage("integrity_other");
   std::ofstream("integrity_other/mine.csv") << "time_s,value_m\n0.5,0.002\n";
-  EXPECT_EQ(error_of([] { CsvTable("integrity_other/mine.csv"); }), "");
+  EXPECT_EQ(input_error_of([] { CsvTable("integrity_other/mine.csv"); }), "");
   // A rerun of the same stage in the folder (manifest "running") drops the
   // old record until it finishes.
   {
@@ -166,9 +153,9 @@ TEST(Integrity, Fletcher32CatchesDamagedDataWithoutAManifest)
   const double      v     = 1.5;
   const auto        at    = bytes.find(std::string(reinterpret_cast<const char *>(&v), 8));
   ASSERT_NE(at, std::string::npos);
-  EXPECT_EQ(error_of([&] { H5Reader(path).read("x"); }), "");
+  EXPECT_EQ(input_error_of([&] { H5Reader(path).read("x"); }), "");
   flip(path, at + 800, 200);
-  const std::string msg = error_of([&] { H5Reader(path).read("x"); });
+  const std::string msg = input_error_of([&] { H5Reader(path).read("x"); });
   EXPECT_NE(msg.find("'" + path + "'"), std::string::npos) << msg;
   EXPECT_NE(msg.find("Fletcher32"), std::string::npos) << msg;
 }

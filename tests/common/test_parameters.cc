@@ -6,10 +6,13 @@
 
 #include <gtest/gtest.h>
 
+#include "../common/input_error.h"
+
 #include <fstream>
 #include <sstream>
 
 using namespace cocoa;
+using cocoa::testing::input_error_of;
 
 namespace
 {
@@ -20,18 +23,13 @@ namespace
     return name;
   }
 
+  /// A .prm that sets one entry of System/Dimorphos: @p set ("set Mass =
+  /// 5e9") on its line 3.
   std::string
-  message_of(const std::function<void()> &f)
+  write_dimorphos_prm(const std::string &name, const std::string &set)
   {
-    try
-      {
-        f();
-      }
-    catch (const InputError &e)
-      {
-        return e.what();
-      }
-    return "";
+    const std::string head = "subsection System\n  subsection Dimorphos\n    ";
+    return write_prm(name, head + set + "\n  end\nend\n");
   }
 } // namespace
 
@@ -39,11 +37,7 @@ TEST(Parameters, FileThenOverrides)
 {
   ParameterHandler prm;
   System::declare(prm);
-  const auto file = write_prm("p1.prm", "subsection System\n"
-                                        "  subsection Dimorphos\n"
-                                        "    set Mass = 5e9\n"
-                                        "  end\n"
-                                        "end\n");
+  const auto      file = write_dimorphos_prm("p1.prm", "set Mass = 5e9");
   ParameterSource src;
   src.read(prm, file, {"System/Dimorphos/Radius=80", "System/Dimorphos/Mass=6e9"});
   const Parameters p(prm, src);
@@ -57,15 +51,11 @@ TEST(Parameters, OriginNamesFileAndLine)
 {
   ParameterHandler prm;
   System::declare(prm);
-  const auto file = write_prm("p2.prm", "subsection System\n"
-                                        "  subsection Dimorphos\n"
-                                        "    set Mass = -1\n"
-                                        "  end\n"
-                                        "end\n");
+  const auto      file = write_dimorphos_prm("p2.prm", "set Mass = -1");
   ParameterSource src;
   src.read(prm, file, {});
   const Parameters  p(prm, src);
-  const std::string m = message_of([&] { System::from_parameters(p); });
+  const std::string m = input_error_of([&] { System::from_parameters(p); });
   EXPECT_NE(m.find("System/Dimorphos/Mass"), std::string::npos) << m;
   EXPECT_NE(m.find("'-1'"), std::string::npos) << m;
   EXPECT_NE(m.find("p2.prm', line 3"), std::string::npos) << m;
@@ -77,12 +67,9 @@ TEST(Parameters, UnknownEntryAndBadType)
   {
     ParameterHandler prm;
     System::declare(prm);
-    const auto file = write_prm("p3.prm", "subsection System\n"
-                                          "  subsection Dimorphos\n"
-                                          "    set Radiuss = 3\n"
-                                          "  end\nend\n");
+    const auto        file = write_dimorphos_prm("p3.prm", "set Radiuss = 3");
     ParameterSource   src;
-    const std::string m = message_of([&] { src.read(prm, file, {}); });
+    const std::string m = input_error_of([&] { src.read(prm, file, {}); });
     EXPECT_NE(m.find("Radiuss"), std::string::npos) << m;
     EXPECT_NE(m.find("p3.prm"), std::string::npos) << m;
     EXPECT_NE(m.find("Line <3>"), std::string::npos) << m;
@@ -92,14 +79,14 @@ TEST(Parameters, UnknownEntryAndBadType)
     System::declare(prm);
     ParameterSource   src;
     const std::string m =
-      message_of([&] { src.read(prm, "", {"System/Dimorphos/Mass=heavy"}); });
+      input_error_of([&] { src.read(prm, "", {"System/Dimorphos/Mass=heavy"}); });
     EXPECT_NE(m.find("heavy"), std::string::npos) << m;
     EXPECT_NE(m.find("Mass"), std::string::npos) << m;
   }
   {
     ParameterHandler  prm;
     ParameterSource   src;
-    const std::string m = message_of([&] { src.read(prm, "", {"No/Such=1"}); });
+    const std::string m = input_error_of([&] { src.read(prm, "", {"No/Such=1"}); });
     EXPECT_NE(m.find("does not exist"), std::string::npos) << m;
   }
 }
@@ -115,7 +102,8 @@ TEST(Parameters, PrintedWithUnitAndBounds)
   std::ostringstream os;
   prm.print_parameters(os, ParameterHandler::PRM);
   const std::string s = os.str();
-  EXPECT_NE(s.find("[-] Restitution. Values: [Double 0.14...1 (inclusive)]."), std::string::npos) << s;
+  EXPECT_NE(s.find("[-] Restitution. Values: [Double 0.14...1 (inclusive)]."), std::string::npos)
+    << s;
   EXPECT_NE(s.find("hertz|linear"), std::string::npos) << s;
   EXPECT_NE(s.find("[path] A file.\n"), std::string::npos) << s;
 }
@@ -140,7 +128,7 @@ TEST(Parameters, OneListParserForEveryList)
   ParameterHandler prm;
   prm.declare_entry("List", "", Patterns::Anything(), "a list");
   ParameterSource src;
-  const auto file = write_prm("p_list.prm", "set List = 1, 2.5 ,, 3e-1 \n");
+  const auto      file = write_prm("p_list.prm", "set List = 1, 2.5 ,, 3e-1 \n");
   src.read(prm, file, {});
   const Parameters p(prm, src);
   EXPECT_EQ(p.get_list("List"), (std::vector<std::string>{"1", "2.5", "3e-1"}));
@@ -150,17 +138,18 @@ TEST(Parameters, OneListParserForEveryList)
   ParameterSource bad;
   bad.read(prm, file, {"List=1, -2"});
   const Parameters q(prm, bad);
-  EXPECT_NE(message_of([&] { q.non_negative_doubles("List"); }).find("must not be negative"),
+  EXPECT_NE(input_error_of([&] { q.non_negative_doubles("List"); }).find("must not be negative"),
             std::string::npos);
   EXPECT_EQ(q.get_doubles("List"), (std::vector<double>{1, -2}));
   ParameterSource word;
   word.read(prm, file, {"List=1, two"});
   const Parameters r(prm, word);
-  EXPECT_NE(message_of([&] { r.get_doubles("List"); }).find("'two' is not a number"),
+  EXPECT_NE(input_error_of([&] { r.get_doubles("List"); }).find("'two' is not a number"),
             std::string::npos);
   ParameterSource nan;
   nan.read(prm, file, {"List=nan"});
-  EXPECT_NE(message_of([&] { Parameters(prm, nan).non_negative_doubles("List"); })
-              .find("must not be negative"),
+  EXPECT_NE(input_error_of([&] {
+              Parameters(prm, nan).non_negative_doubles("List");
+            }).find("must not be negative"),
             std::string::npos);
 }

@@ -12,6 +12,8 @@
 #include "coupling/run_summary.h"
 
 #include <gtest/gtest.h>
+
+#include "../common/input_error.h"
 #include <nlohmann/json.hpp>
 
 #include <cmath>
@@ -20,26 +22,12 @@
 
 using namespace cocoa;
 using namespace cocoa::coupling;
+using cocoa::testing::input_error_of;
 namespace fs = std::filesystem;
 
 namespace
 {
   const BodyToMatch body{84, 4.83e9, 1.5e7};
-
-  /// The message of the InputError that @p f throws ("" if none).
-  std::string
-  error_of(const std::function<void()> &f)
-  {
-    try
-      {
-        f();
-      }
-    catch (const InputError &e)
-      {
-        return e.what();
-      }
-    return "";
-  }
 
   /// An aggregate run's folder: a surface_history.h5 written by @p stage with
   /// 12 receivers spread over theta, and a system.json of the body.
@@ -108,7 +96,7 @@ TEST(FixedWidthBins, EdgesAreasAndReceivers)
   EXPECT_EQ(bins[5].receivers, (std::vector<std::size_t>{7, 8, 9}));
   // A band without a receiver stops, naming the file and the band.
   const std::string e =
-    error_of([&] { fixed_width_bins(theta, depth, 7, 10, 84, "agg/surface_history.h5"); });
+    input_error_of([&] { fixed_width_bins(theta, depth, 7, 10, 84, "agg/surface_history.h5"); });
   EXPECT_TRUE(has(e, "'agg/surface_history.h5'")) << e;
   EXPECT_TRUE(has(e, "10-20 deg")) << e;
   EXPECT_TRUE(has(e, "Bin width")) << e;
@@ -129,12 +117,12 @@ TEST(AggregateSource, AcceptsARunOfThePipelinesBody)
 TEST(AggregateSource, RefusesMissingFilesNamingThem)
 {
   const std::string missing = fs::absolute("aggregate_source_test/none").string();
-  std::string       e       = error_of([&] { check_aggregate_run(AggregateRun(missing), body); });
+  std::string       e = input_error_of([&] { check_aggregate_run(AggregateRun(missing), body); });
   EXPECT_TRUE(has(e, "'" + missing + "' does not exist")) << e;
 
   const AggregateRun run(make_run("no_system", "dem", body));
   fs::remove(run.system);
-  e = error_of([&] { check_aggregate_run(run, body); });
+  e = input_error_of([&] { check_aggregate_run(run, body); });
   EXPECT_TRUE(has(e, "'" + run.system + "' is missing")) << e;
 }
 
@@ -147,7 +135,7 @@ TEST(AggregateSource, RefusesMissingReceiversNamingTheFile)
     h5.attribute("stage", "dem");
     h5.write("time", {0, 1e-3, 2e-3}, "s");
   }
-  std::string e = error_of([&] { check_aggregate_run(run, body); });
+  std::string e = input_error_of([&] { check_aggregate_run(run, body); });
   EXPECT_TRUE(has(e, "'" + run.history + "' has no dataset 'receivers/theta_deg'")) << e;
 
   // No grain near enough to the surface to be a receiver.
@@ -161,12 +149,12 @@ TEST(AggregateSource, RefusesMissingReceiversNamingTheFile)
     for (const char *d : {"radial/velocity", "radial/displacement"})
       h5.write(d, {}, {3, 0}, "-");
   }
-  e = error_of([&] { check_aggregate_run(empty, body); });
+  e = input_error_of([&] { check_aggregate_run(empty, body); });
   EXPECT_TRUE(has(e, "'" + empty.history + "' has no receivers")) << e;
 
   // The wave stage's file is not an aggregate run.
   const AggregateRun wave(make_run("wave", "wave", body));
-  e = error_of([&] { check_aggregate_run(wave, body); });
+  e = input_error_of([&] { check_aggregate_run(wave, body); });
   EXPECT_TRUE(has(e, "'" + wave.history + "' was not written by the DEM aggregate")) << e;
 }
 
@@ -175,20 +163,20 @@ TEST(AggregateSource, RefusesAnotherBodyNamingTheFileAndTheEntry)
   BodyToMatch other = body;
   other.radius_m    = 90;
   const AggregateRun big(make_run("radius", "dem", other));
-  std::string        e = error_of([&] { check_aggregate_run(big, body); });
+  std::string        e = input_error_of([&] { check_aggregate_run(big, body); });
   EXPECT_TRUE(has(e, "'" + big.system + "' was made for another body")) << e;
   EXPECT_TRUE(has(e, "System/Dimorphos/Radius")) << e;
 
   other         = body;
   other.mass_kg = 5e9;
   const AggregateRun heavy(make_run("mass", "dem", other));
-  e = error_of([&] { check_aggregate_run(heavy, body); });
+  e = input_error_of([&] { check_aggregate_run(heavy, body); });
   EXPECT_TRUE(has(e, "System/Dimorphos/Mass")) << e;
 
   other                 = body;
   other.momentum_kg_m_s = 3e7;
   const AggregateRun hit(make_run("momentum", "dem", other));
-  e = error_of([&] { check_aggregate_run(hit, body); });
+  e = input_error_of([&] { check_aggregate_run(hit, body); });
   EXPECT_TRUE(has(e, "System/Projectile")) << e;
 }
 

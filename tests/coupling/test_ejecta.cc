@@ -14,6 +14,9 @@
 
 #include <gtest/gtest.h>
 
+#include "../common/default_system.h"
+#include "../common/input_error.h"
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -22,18 +25,11 @@
 
 using namespace cocoa;
 using namespace cocoa::coupling;
+using cocoa::testing::input_error_of;
 
 namespace
 {
-  System
-  default_system()
-  {
-    ParameterHandler prm;
-    System::declare(prm);
-    ParameterSource src;
-    src.read(prm, "", {});
-    return System::from_parameters(Parameters(prm, src));
-  }
+  using cocoa::testing::default_system;
 
   double
   sphere_mass(double rho, double r)
@@ -47,6 +43,18 @@ namespace
     const auto d = std::filesystem::temp_directory_path() / "cocoa_test_coupling";
     std::filesystem::create_directories(d);
     return (d / name).string();
+  }
+
+  /// tmp("floor_bins.csv"): its header, then @p rows.
+  void
+  write_floor_bins(const std::string &rows)
+  {
+    std::ofstream(tmp("floor_bins.csv"))
+      << "theta_deg,theta_low_deg,theta_high_deg,area_m2,gravity_m_s2,window_start_s,window_end_s,"
+         "delay_s,peak_velocity_m_s,peak_outward_acceleration_m_s2,peak_inward_acceleration_m_s2,"
+         "lowest_displacement_m,final_displacement_m,truncated,run_dem,crater_fraction,"
+         "final_velocity_m_s\n"
+      << rows;
   }
 
   /// A box of 4 grains (radii 1, 2, 2, 3 mm, density 2000): grain 0 glued,
@@ -179,16 +187,11 @@ TEST(ExchangeFiles, InconsistentOrTruncatedFilesAreNamed)
 {
   // launches.h5 whose n_launched disagrees with its rows
   write_box(tmp("bad_launches.h5"), tmp("final_state.h5"), 3);
-  try
-    {
-      DemLaunches::read(tmp("bad_launches.h5"));
-      FAIL() << "no error";
-    }
-  catch (const InputError &e)
-    {
-      EXPECT_NE(std::string(e.what()).find("bad_launches.h5"), std::string::npos) << e.what();
-      EXPECT_NE(std::string(e.what()).find("n_launched"), std::string::npos) << e.what();
-    }
+  {
+    const std::string m = input_error_of([&] { DemLaunches::read(tmp("bad_launches.h5")); });
+    EXPECT_NE(m.find("bad_launches.h5"), std::string::npos) << m;
+    EXPECT_NE(m.find("n_launched"), std::string::npos) << m;
+  }
   // a truncated file
   {
     std::ifstream in(tmp("launches.h5"), std::ios::binary);
@@ -196,15 +199,10 @@ TEST(ExchangeFiles, InconsistentOrTruncatedFilesAreNamed)
     std::ofstream out(tmp("truncated.h5"), std::ios::binary);
     out << bytes.substr(0, bytes.size() / 3);
   }
-  try
-    {
-      DemLaunches::read(tmp("truncated.h5"));
-      FAIL() << "no error";
-    }
-  catch (const InputError &e)
-    {
-      EXPECT_NE(std::string(e.what()).find("truncated.h5"), std::string::npos) << e.what();
-    }
+  {
+    const std::string m = input_error_of([&] { DemLaunches::read(tmp("truncated.h5")); });
+    EXPECT_NE(m.find("truncated.h5"), std::string::npos) << m;
+  }
   // final_state.h5 of another box than launches.h5
   {
     H5Writer h(tmp("other_state.h5"));
@@ -213,16 +211,13 @@ TEST(ExchangeFiles, InconsistentOrTruncatedFilesAreNamed)
     h.write("velocity_m_s", std::vector<double>(9, 0.0), {3, 3}, "m/s");
     h.close();
   }
-  try
-    {
+  {
+    const std::string m = input_error_of([&] {
       launch_statistics(DemLaunches::read(tmp("launches.h5")), DemBed::read(tmp("other_state.h5")),
                         1, 1, 0, 0);
-      FAIL() << "no error";
-    }
-  catch (const InputError &e)
-    {
-      EXPECT_NE(std::string(e.what()).find("other_state.h5"), std::string::npos) << e.what();
-    }
+    });
+    EXPECT_NE(m.find("other_state.h5"), std::string::npos) << m;
+  }
   // surface_history.h5 with a history of the wrong shape
   {
     H5Writer h(tmp("surface_history.h5"));
@@ -234,56 +229,26 @@ TEST(ExchangeFiles, InconsistentOrTruncatedFilesAreNamed)
     h.write("radial/displacement", std::vector<double>(6, 0.0), {3, 2}, "m");
     h.close();
   }
-  try
-    {
-      SurfaceHistory::read(tmp("surface_history.h5"));
-      FAIL() << "no error";
-    }
-  catch (const InputError &e)
-    {
-      const std::string m = e.what();
-      EXPECT_NE(m.find("surface_history.h5"), std::string::npos) << m;
-      EXPECT_NE(m.find("radial/displacement"), std::string::npos) << m;
-      EXPECT_NE(m.find("3 x 2"), std::string::npos) << m;
-    }
+  {
+    const std::string m = input_error_of([&] { SurfaceHistory::read(tmp("surface_history.h5")); });
+    EXPECT_NE(m.find("surface_history.h5"), std::string::npos) << m;
+    EXPECT_NE(m.find("radial/displacement"), std::string::npos) << m;
+    EXPECT_NE(m.find("3 x 2"), std::string::npos) << m;
+  }
   // floor_bins.csv with bins out of order
+  write_floor_bins("10,5,15,100,4e-5,0.1,0.5,1e-3,0.1,1,1,0,0,0,1,0,0\n"
+                   "5,0,10,100,4e-5,0.1,0.5,1e-3,0.1,1,1,0,0,0,1,0,0\n");
   {
-    std::ofstream f(tmp("floor_bins.csv"));
-    f << "theta_deg,theta_low_deg,theta_high_deg,area_m2,gravity_m_s2,window_start_s,window_end_s,"
-         "delay_s,peak_velocity_m_s,peak_outward_acceleration_m_s2,peak_inward_acceleration_m_s2,"
-         "lowest_displacement_m,final_displacement_m,truncated,run_dem,crater_fraction,final_velocity_m_s\n"
-         "10,5,15,100,4e-5,0.1,0.5,1e-3,0.1,1,1,0,0,0,1,0,0\n"
-         "5,0,10,100,4e-5,0.1,0.5,1e-3,0.1,1,1,0,0,0,1,0,0\n";
+    const std::string m = input_error_of([&] { read_floor_bins(tmp("floor_bins.csv")); });
+    EXPECT_NE(m.find("floor_bins.csv', data row 2"), std::string::npos) << m;
   }
-  try
-    {
-      read_floor_bins(tmp("floor_bins.csv"));
-      FAIL() << "no error";
-    }
-  catch (const InputError &e)
-    {
-      const std::string m = e.what();
-      EXPECT_NE(m.find("floor_bins.csv', data row 2"), std::string::npos) << m;
-    }
   // ... and with a crater fraction outside [0, 1]
+  write_floor_bins("5,0,10,100,4e-5,0.1,0.5,1e-3,0.1,1,1,0,0,0,1,0.5,0\n"
+                   "10,5,15,100,4e-5,0.1,0.5,1e-3,0.1,1,1,0,0,0,1,1.5,0\n");
   {
-    std::ofstream f(tmp("floor_bins.csv"));
-    f << "theta_deg,theta_low_deg,theta_high_deg,area_m2,gravity_m_s2,window_start_s,window_end_s,"
-         "delay_s,peak_velocity_m_s,peak_outward_acceleration_m_s2,peak_inward_acceleration_m_s2,"
-         "lowest_displacement_m,final_displacement_m,truncated,run_dem,crater_fraction,final_velocity_m_s\n"
-         "5,0,10,100,4e-5,0.1,0.5,1e-3,0.1,1,1,0,0,0,1,0.5,0\n"
-         "10,5,15,100,4e-5,0.1,0.5,1e-3,0.1,1,1,0,0,0,1,1.5,0\n";
+    const std::string m = input_error_of([&] { read_floor_bins(tmp("floor_bins.csv")); });
+    EXPECT_NE(m.find("data row 2: crater_fraction"), std::string::npos) << m;
   }
-  try
-    {
-      read_floor_bins(tmp("floor_bins.csv"));
-      FAIL() << "no error";
-    }
-  catch (const InputError &e)
-    {
-      const std::string m = e.what();
-      EXPECT_NE(m.find("data row 2: crater_fraction"), std::string::npos) << m;
-    }
 }
 
 TEST(Cohesion, VanDerWaalsForceAndTheRadiusItHolds)

@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include "../common/default_system.h"
+
 #include <cmath>
 
 using namespace cocoa;
@@ -173,18 +175,7 @@ TEST(FloorTable, QuietStretchesDelimitTheMainPulse)
                InputError);
 }
 
-namespace
-{
-  System
-  default_system()
-  {
-    ParameterHandler prm;
-    System::declare(prm);
-    ParameterSource src;
-    src.read(prm, "", {});
-    return System::from_parameters(Parameters(prm, src));
-  }
-} // namespace
+using cocoa::testing::default_system;
 
 TEST(LocalGravity, SelfGravityTideAndRotation)
 {

@@ -149,7 +149,7 @@ check(r.returncode == 0, "read_receiver_files reads the DEM and the wave results
 sys.path.insert(0, os.path.join(SRC, "tools"))
 import cocoa_plots  # noqa: E402
 sys.path.insert(0, os.path.join(os.environ["COCOA_SOURCE"], "tests", "tools"))
-from mpi_kill import kill_all  # noqa: E402
+from mpi_kill import kill_after_first_checkpoint  # noqa: E402
 
 cocoa_plots.cross_sections([wave, one], os.path.join(WORK, "sections.png"), labels=["wave", "dem"])
 check(os.path.getsize(os.path.join(WORK, "sections.png")) > 0, "cocoa_plots.cross_sections plots both")
@@ -191,13 +191,8 @@ identical(one, two, ["surface_history.h5", "final_state.h5", "cross_section.h5"]
 ck = "DEM/Checkpoint/Interval=0.1"
 full, killed = os.path.join(WORK, "full"), os.path.join(WORK, "killed")
 run(full, packing, ck)
-proc = subprocess.Popen(command(killed, packing, ck), stdout=subprocess.DEVNULL,
-                        start_new_session=True)
-deadline = time.time() + 300
-while not os.path.exists(os.path.join(killed, "checkpoint.h5")) and time.time() < deadline:
-    time.sleep(0.005)
-kill_all(proc)  # it and every process it started, gone (tests/tools/mpi_kill.py)
-if os.path.exists(os.path.join(killed, "final_state.h5")):
+# It and every process it started killed once it wrote a checkpoint.
+if not kill_after_first_checkpoint(command(killed, packing, ck), killed, poll=0.005):
     check(False, "the run finished before it could be killed; the restart test proves nothing")
 else:
     run(killed, packing, ck)

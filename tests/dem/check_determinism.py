@@ -7,12 +7,11 @@ import os
 import shutil
 import subprocess
 import sys
-import time
 
 import h5py
 import numpy as np
 sys.path.insert(0, os.path.join(os.environ["COCOA_SOURCE"], "tests", "tools"))
-from mpi_kill import kill_all  # noqa: E402
+from mpi_kill import kill_after_first_checkpoint  # noqa: E402
 
 BIN = os.path.join(os.environ["COCOA_BIN"], "cocoa-dem")
 PRM = os.path.join(os.environ["COCOA_SOURCE"], "tests/dem/prm/tiny_box.prm")
@@ -69,13 +68,8 @@ ok &= r and n > 0
 ck = "DEM/Checkpoint/Interval=1e-4"
 full, killed = os.path.join(WORK, "full"), os.path.join(WORK, "killed")
 run(full, packing, ck)
-p = subprocess.Popen(command(killed, packing, ck), stdout=subprocess.DEVNULL,
-                     start_new_session=True)
-deadline = time.time() + 300
-while not os.path.exists(os.path.join(killed, "checkpoint.h5")) and time.time() < deadline:
-    time.sleep(0.01)
-kill_all(p)  # it and every process it started, gone (tests/tools/mpi_kill.py)
-if os.path.exists(os.path.join(killed, "final_state.h5")):
+# It and every process it started killed once it wrote a checkpoint.
+if not kill_after_first_checkpoint(command(killed, packing, ck), killed):
     print("FAIL: the run finished before it could be killed; the test proves nothing")
     ok = False
 else:

@@ -261,37 +261,7 @@ TEST(CohesionPair, GrainsReleasedInContactStick)
     }
 }
 
-namespace
-{
-  /// A grain of radius r resting on the floor under gravity g (and with
-  /// cohesion @p c: F_c = k r, a sphere on a plane), the floor rising by the
-  /// pulse h = A sin^2(pi (t - t0) / (2P)), whose deceleration peaks at
-  /// A pi^2 / (2 P^2) at its end. Returns the time the grain left the floor
-  /// (-1: never) and its vertical speed then.
-  std::pair<double, double>
-  lift_off(double A, double P, double g, double t0, const CohesionSettings &c)
-  {
-    auto s                 = test_util::isolated(2e-7);
-    s.gravity              = {0, 0, -g};
-    s.contact.wall_damping = 1e-6; // settle quickly on the floor
-    s.contact.cohesion     = c;
-    const double r         = 3e-4;
-    Particles    p;
-    p.add({0.05, 0.05, r}, r, 3000);
-    auto                      floor = std::make_shared<Sin2Pulse>(A, P, t0, false);
-    Simulation                sim(p, s, floor);
-    std::pair<double, double> out{-1, 0};
-    bool                      touched = false;
-    sim.advance(static_cast<unsigned long>((t0 + P) / s.dt), [&](Simulation &sim) {
-      const auto &gr = sim.grains();
-      if (gr.contacts[0] > 0)
-        touched = true;
-      if (touched && out.first < 0 && gr.contacts[0] == 0 && sim.time() > t0)
-        out = {sim.time(), gr.v[0].z};
-    });
-    return out;
-  }
-} // namespace
+using test_util::lift_off;
 
 TEST(CohesionFloor, LeavesWhenTheFloorDeceleratesFasterThanGravityPlusCohesion)
 {
@@ -315,8 +285,8 @@ TEST(CohesionFloor, LeavesWhenTheFloorDeceleratesFasterThanGravityPlusCohesion)
       EXPECT_NEAR(v / pulse.velocity(t0 + s), 1.0, 2e-3) << "ratio " << ratio;
     }
   const double P = std::sqrt(A * M_PI * M_PI / (2 * 1.5 * g)); // peak 1.5 g
-  EXPECT_LT(lift_off(A, P, g, t0, c).first, 0) << "cohesion did not hold the grain";
-  EXPECT_GT(lift_off(A, P, g, t0, CohesionSettings{}).first, 0);
+  EXPECT_LT(lift_off(A, P, g, t0, c).time, 0) << "cohesion did not hold the grain";
+  EXPECT_GT(lift_off(A, P, g, t0, CohesionSettings{}).time, 0);
 }
 
 namespace

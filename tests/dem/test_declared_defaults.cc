@@ -29,6 +29,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../common/declared_handler.h"
 #include "../common/printed_parameters.h"
 
 #include <set>
@@ -41,22 +42,12 @@ namespace
 {
   using Listing = std::map<std::string, BoundEntry>;
 
-  struct Declared
+  /// System's, the box's and the aggregate's entries at their defaults.
+  struct Declared : cocoa::testing::DeclaredHandler
   {
-    ParameterHandler prm;
-    ParameterSource  source;
     Declared()
-    {
-      System::declare(prm);
-      declare_box(prm);
-      declare_aggregate(prm);
-      source.read(prm, "", {});
-    }
-    Parameters
-    parameters() const
-    {
-      return Parameters(prm, source);
-    }
+      : DeclaredHandler({}, declare_box, declare_aggregate)
+    {}
   };
 
   Listing

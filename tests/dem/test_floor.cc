@@ -12,39 +12,8 @@
 
 using namespace cocoa::dem;
 
-namespace
-{
-  struct LiftOff
-  {
-    double time = -1, speed = 0;
-  };
-
-  /// Drop-free start: the grain rests on the floor (settled), then the
-  /// pulse h = A sin^2(pi (t - t0) / (2P)) starts at t0.
-  LiftOff
-  lift_off(double A, double P, double g, double t0)
-  {
-    auto s    = test_util::isolated(2e-7);
-    s.gravity = {0, 0, -g};
-    s.contact.wall_damping = 1e-6; // settle quickly on the floor
-    const double r = 3e-4;
-    Particles    p;
-    p.add({0.05, 0.05, r}, r, 3000);
-    auto floor = std::make_shared<Sin2Pulse>(A, P, t0, false);
-    Simulation sim(p, s, floor);
-    LiftOff    out;
-    bool       touched = false;
-    const unsigned long n = static_cast<unsigned long>((t0 + P) / s.dt);
-    sim.advance(n, [&](Simulation &sim) {
-      const auto &g = sim.grains();
-      if (g.contacts[0] > 0)
-        touched = true;
-      if (touched && out.time < 0 && g.contacts[0] == 0 && sim.time() > t0)
-        out = {sim.time(), g.v[0].z};
-    });
-    return out;
-  }
-} // namespace
+using test_util::lift_off;
+using test_util::LiftOff;
 
 TEST(Floor, LiftOffWhenDecelerationExceedsGravity)
 {

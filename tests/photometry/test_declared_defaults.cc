@@ -25,6 +25,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../common/declared_handler.h"
 #include "../common/printed_parameters.h"
 
 #include <set>
@@ -36,22 +37,13 @@ namespace
 {
   using Listing = std::map<std::string, BoundEntry>;
 
-  struct Declared
+  /// System's, the dispersion's and the photometry's entries at their
+  /// defaults.
+  struct Declared : cocoa::testing::DeclaredHandler
   {
-    ParameterHandler prm;
-    ParameterSource  source;
     Declared()
-    {
-      System::declare(prm);
-      dispersion::declare_parameters(prm);
-      photometry::declare_parameters(prm);
-      source.read(prm, "", {});
-    }
-    Parameters
-    parameters() const
-    {
-      return Parameters(prm, source);
-    }
+      : DeclaredHandler({}, dispersion::declare_parameters, photometry::declare_parameters)
+    {}
   };
 
   template <class T>

@@ -8,6 +8,8 @@
 #include <fitsio.h>
 #include <gtest/gtest.h>
 
+#include "../common/default_system.h"
+
 #include <cmath>
 #include <cstdio>
 
@@ -54,11 +56,7 @@ TEST(Geometry, DidymosIn2022WithTheDefaultElements)
   // The System defaults reproduce the observed circumstances: at the
   // impact r = 1.046 au, Delta = 0.074-0.076 au, phase 53 deg; closest
   // approach to Earth on 2022-10-04 at 0.0711 au.
-  ParameterHandler prm;
-  System::declare(prm);
-  ParameterSource src;
-  src.read(prm, "", {});
-  const System s = System::from_parameters(Parameters(prm, src));
+  const System s = cocoa::testing::default_system();
   const dispersion::HeliocentricOrbit h(s.heliocentric, s.impact_epoch, constants::GM_sun);
   auto geo = [&](double days) {
     const Epoch e = s.impact_epoch.plus_seconds(days * constants::day);

@@ -103,6 +103,19 @@ def kill_all(p):
     return len(procs) + 1
 
 
+def kill_after_first_checkpoint(cmd, folder, poll=0.01, timeout=300.0):
+    """Starts @p cmd (a run writing into @p folder), kill_all() once
+    folder/checkpoint.h5 exists (or after @p timeout seconds); returns
+    whether the run was killed before it finished (no final_state.h5): if
+    not, a restart test proves nothing."""
+    p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, start_new_session=True)
+    deadline = time.time() + timeout
+    while not os.path.exists(os.path.join(folder, "checkpoint.h5")) and time.time() < deadline:
+        time.sleep(poll)
+    kill_all(p)
+    return not os.path.exists(os.path.join(folder, "final_state.h5"))
+
+
 def term_ranks(p, sig=signal.SIGTERM):
     """@p sig (SIGTERM: a batch system's warning) to every rank of mpirun @p
     p, as SLURM sends it at a time limit, not to mpirun (which would forward

@@ -145,8 +145,9 @@ namespace cocoa::dispersion
     // The parts of step, always inlined: compiled into it, the
     // floating-point contractions (FMA) are those of the code written inline.
 
-    /// The step's start in @p rec (state, environments at the nodes, the
-    /// initial polynomial); returns a0, its force scale in @p scale.
+    /// The step's start in @p rec (its time, step, state, the environments
+    /// at the nodes, the first node); returns a0, its force scale in
+    /// @p scale.
     [[gnu::always_inline]] inline Vec3
     start(const Force &f, double t, const Vec3 &x, const Vec3 &v, double dt, RadauStep<Env> &rec,
           double &scale)

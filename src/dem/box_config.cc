@@ -149,17 +149,20 @@ namespace cocoa::dem
              "above the launch height; rising faster than every grain below its top "
              "and than the floor will still rise) and take it "
              "out of the contact computation (it flies ballistically); end the run "
-             "once the floor has stopped and the bed's kinetic energy has fallen "
-             "below 'End energy fraction' of its peak ('Time/End time' is then the "
-             "latest end). false: every grain flies until 'Time/End time'.");
+             "once the floor's table or pulse is over and the bed's kinetic energy in "
+             "the floor's frame has fallen below 'End energy fraction' of its peak "
+             "('Time/End time' is then the latest end). false: every grain flies "
+             "until 'Time/End time'.");
       b.number(R + "Check interval", r.check_interval, positive(), "s",
                "Simulated time between two searches for clusters that left the bed "
                "(and two tests of the end criterion).");
       b.number(R + "End energy fraction", r.energy_fraction, positive_at_most(1), "-",
-               "The run ends at the first check after the floor's motion ended at "
-               "which the kinetic energy (translation and rotation) of the grains "
-               "neither glued nor removed is at most this fraction of its largest "
-               "value at the checks before.");
+               "The run ends at the first check after the floor's table or pulse "
+               "ended at which the kinetic energy (translation and rotation) of the "
+               "grains neither glued nor removed, in the floor's frame (velocities "
+               "relative to the floor's vertical velocity then; a held table's floor "
+               "moves on uniformly), is at most this fraction of its peak: the "
+               "largest floor-frame energy at the checks before.");
     }
 
     /// The checks that involve more than one entry.

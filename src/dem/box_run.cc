@@ -208,8 +208,8 @@ namespace cocoa::dem
       if (verbose && c.removal.enabled)
         std::cout << "dem: launch removal: " << removal.removed << " grains taken out of the bed; "
                   << (ended ? "the run ended at t = " : "the run reached its end time t = ")
-                  << sim.time() << " s, the bed's kinetic energy " << removal.last_energy
-                  << " J against its peak " << removal.peak_energy << " J ("
+                  << sim.time() << " s, the bed's kinetic energy in the floor's frame "
+                  << removal.last_energy << " J against its peak " << removal.peak_energy << " J ("
                   << (removal.peak_energy > 0 ? removal.last_energy / removal.peak_energy : 0)
                   << "; the end fraction is " << c.removal.energy_fraction << ")" << std::endl;
 

@@ -33,7 +33,9 @@ namespace cocoa::dem
       h5.attribute("step", static_cast<double>(sim.step()));
       h5.attribute("dt", sim.config().dt);
       h5.attribute("surface", l.surface);
-      h5.attribute("removal_peak_energy", r.peak_energy);
+      // (floor-frame energy since issue 19's end criterion: a new name, so
+      // that a checkpoint with the box-frame peak of before is not read as one)
+      h5.attribute("removal_peak_energy_floor_frame", r.peak_energy);
       h5.attribute("removed", static_cast<double>(r.removed));
       write_grain_motion(h5, p);
       std::vector<double> tk(7 * n);
@@ -82,11 +84,10 @@ namespace cocoa::dem
     s.step    = static_cast<unsigned long>(h5.number_attribute("step"));
     s.dt      = h5.number_attribute("dt");
     s.surface = h5.number_attribute("surface");
-    if (h5.has_attribute("removal_peak_energy"))
-      {
-        s.removal_peak_energy = h5.number_attribute("removal_peak_energy");
-        s.removed             = static_cast<std::size_t>(h5.number_attribute("removed"));
-      }
+    if (h5.has_attribute("removal_peak_energy_floor_frame"))
+      s.removal_peak_energy = h5.number_attribute("removal_peak_energy_floor_frame");
+    if (h5.has_attribute("removed"))
+      s.removed = static_cast<std::size_t>(h5.number_attribute("removed"));
     const Array       xr = h5.read("xr", 2);
     const std::size_t n  = xr.shape[0];
     const Array       wh = h5.read("wall_history", 3);

@@ -25,7 +25,7 @@ namespace cocoa::dem
     QuantileRecorder quantiles;
     std::vector<Launch> launches;
     double           surface = 0;
-    double           removal_peak_energy = 0; ///< LaunchRemoval::peak_energy [J]
+    double           removal_peak_energy = 0; ///< LaunchRemoval::peak_energy (floor frame) [J]
     std::size_t      removed = 0;             ///< LaunchRemoval::removed
     std::vector<std::pair<double, std::string>> snapshots;
   };

@@ -221,12 +221,15 @@ namespace cocoa::dem
   } // namespace
 
   double
-  LaunchRemoval::bed_energy(const Particles &p)
+  LaunchRemoval::bed_energy(const Particles &p, double floor_velocity)
   {
     double e = 0;
     for (std::size_t i = 0; i < p.size(); ++i)
       if (counts(p, i))
-        e += 0.5 * p.mass[i] * dot(p.v[i], p.v[i]) + 0.5 / p.inv_inertia[i] * dot(p.w[i], p.w[i]);
+        {
+          const Vec3 u = {p.v[i].x, p.v[i].y, p.v[i].z - floor_velocity};
+          e += 0.5 * p.mass[i] * dot(u, u) + 0.5 / p.inv_inertia[i] * dot(p.w[i], p.w[i]);
+        }
     return e;
   }
 
@@ -254,7 +257,7 @@ namespace cocoa::dem
   bool
   LaunchRemoval::finished(const Simulation &sim, const FloorMotion &floor)
   {
-    last_energy = bed_energy(sim.grains());
+    last_energy = bed_energy(sim.grains(), floor.velocity(sim.time()));
     peak_energy = std::max(peak_energy, last_energy);
     return sim.time() >= floor.end_time() && last_energy <= settings.energy_fraction * peak_energy;
   }

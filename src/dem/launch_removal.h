@@ -28,8 +28,17 @@
 // requiring C above every grain below it removed almost nothing.)
 //
 // The run ends at the first check after the floor's motion ended at which
-// the kinetic energy of the grains neither glued nor removed is below
-// `End energy fraction` of its largest value at any check before.
+// the kinetic energy of the grains neither glued nor removed, taken in the
+// floor's frame (their velocities relative to the floor's vertical velocity
+// at that check), is below `End energy fraction` of its peak: the largest
+// value of that same floor-frame energy at the checks so far. After a table
+// the floor moves on at its last velocity (a pulse cut by the end of the
+// wave record, `Truncated pulse end = hold`); a uniformly moving floor is an
+// inertial frame, in which the bed comes to rest as on a floor at rest,
+// while in the box's frame its energy stays at 1/2 M u^2 and never falls.
+// The peak measures how far the shaking stirred the bed against its floor
+// (the grains' lag and flight relative to it), not how fast the floor
+// carried it: a bed that rides its floor rigidly has a small peak.
 #pragma once
 
 #include "dem/floor_motion.h"
@@ -64,19 +73,21 @@ namespace cocoa::dem
     apply(Simulation &sim, LaunchRecorder &recorder, const FloorMotion &floor);
 
     /// Kinetic energy (translation and rotation) of the grains neither
-    /// glued nor removed [J].
+    /// glued nor removed in the frame of a floor moving vertically at
+    /// @p floor_velocity [m/s]: their velocities less floor_velocity e_z [J].
     static double
-    bed_energy(const Particles &p);
+    bed_energy(const Particles &p, double floor_velocity);
 
-    /// Update the peak with the bed's energy now; true if the floor has
-    /// stopped and that energy is below the fraction of the peak.
+    /// Update the peak with the bed's floor-frame energy now (at the floor's
+    /// velocity now); true if the floor's table or pulse is over and that
+    /// energy is at most the fraction of the peak.
     bool
     finished(const Simulation &sim, const FloorMotion &floor);
 
     LaunchRemovalSettings settings;
     double                g;
-    double                peak_energy = 0; ///< [J] (checkpointed)
-    double                last_energy = 0; ///< at the last check [J]
+    double                peak_energy = 0; ///< largest floor-frame energy [J] (checkpointed)
+    double                last_energy = 0; ///< floor-frame energy at the last check [J]
     std::size_t           removed     = 0; ///< grains removed so far
   };
 } // namespace cocoa::dem

@@ -90,7 +90,9 @@ cocoa_error_test(NAME dem.input.aggregate_grains
 
 # Issue 19: launches recorded without flying give the full flight's launch
 # statistics (lofted fraction, launch-speed quantiles) within 2 %, ending
-# earlier; bit-identical for 1 and 2 threads.
+# earlier; bit-identical for 1 and 2 threads; a box whose table ends with the
+# floor moving (held) ends soon after its table (the end criterion in the
+# floor's frame).
 cocoa_script_test(NAME dem.launch_removal NP 2
   COMMAND ${COCOA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_launch_removal.py)
 

@@ -17,6 +17,7 @@ aggregate's background (per bin, the median over its receivers of the peak
 without --calm nothing is masked).
 
 Reported beside it, not used to choose:
+* the RMS log10 of peak a_r over the same bins;
 * the arrival-time RMS over the same bins, and over the bins where the
   aggregate's peak is at least 20 times its background (there 5 % of the
   peak lies above the background, so the first arrival is the impact's
@@ -126,7 +127,9 @@ def agreement(dem, background, w, summ, p_agg):
     clean = use & (dem["vr"] >= CLEAN_SIGNAL * background)
     lr = np.log10(dem["vr"][use] / w["vr"][use])
     la = np.log10(dem["arrival"] / w["arrival"])
+    lacc = np.log10(dem["ar"][use] / w["ar"][use])
     r = {"bins_used": int(use.sum()), "rms_log10_peak_vr": rms(lr), "mean_log10_peak_vr": float(np.mean(lr)),
+         "rms_log10_peak_ar": rms(lacc), "mean_log10_peak_ar": float(np.mean(lacc)),
          "rms_log10_arrival": rms(la[use]), "bins_clean": int(clean.sum()),
          "rms_log10_arrival_clean": rms(la[clean]), "mean_log10_arrival_clean": float(np.nanmean(la[clean]))
          if clean.any() else None}
@@ -153,14 +156,15 @@ def write_tables(path, theta, rows, result, names):
                     f" | {g(rows['dem_peak_vr_m_s'][i])} | {g(rows['dem_background_vr_m_s'][i])} |\n")
         f.write("\n| run | bins | RMS log10 peak v_r | mean log10(DEM / wave) | momentum ratio | "
                 "RMS, peaks x momentum ratio | mean, scaled | RMS log10 arrival (same bins) | "
-                "clean bins | RMS log10 arrival (clean) | mean log10 arrival (clean) |\n")
-        f.write("|---" * 11 + "|\n")
+                "clean bins | RMS log10 arrival (clean) | mean log10 arrival (clean) | RMS log10 peak a_r |\n")
+        f.write("|---" * 12 + "|\n")
         for n in names:
             r = result["runs"][n]
             f.write(f"| {n} | {r['bins_used']} | {g(r['rms_log10_peak_vr'])} | {g(r['mean_log10_peak_vr'])} | "
                     f"{g(r.get('momentum_ratio'))} | {g(r.get('rms_log10_peak_vr_momentum_scaled'))} | "
                     f"{g(r.get('mean_log10_peak_vr_momentum_scaled'))} | {g(r['rms_log10_arrival'])} | "
-                    f"{r['bins_clean']} | {g(r['rms_log10_arrival_clean'])} | {g(r['mean_log10_arrival_clean'])} |\n")
+                    f"{r['bins_clean']} | {g(r['rms_log10_arrival_clean'])} | {g(r['mean_log10_arrival_clean'])} | "
+                    f"{g(r['rms_log10_peak_ar'])} |\n")
 
 
 def plot(path, theta, rows, dem, background, names, t_end, max_depth):

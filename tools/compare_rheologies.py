@@ -3,7 +3,8 @@
 common time window (doc/wave.md, "Rheology of the nominal case").
 
 usage: compare_rheologies.py AGGREGATE_DIR [--calm CALM_DIR] --runs NAME=DIR ...
-                             [--out DIR] [--window T] [--bin-width DEG] [--max-depth M]
+                             [--out DIR] [--window T] [--aggregate-window T]
+                             [--bin-width DEG] [--max-depth M]
 
 For every run (and the aggregate) the peaks are taken from surface_history.h5
 within [0, T], T the shortest record (or --window, if shorter): peak outward
@@ -29,6 +30,12 @@ Reported beside it, not used to choose:
   The elastoplastic continuum is not linear, so this is a bound on how much
   of the disagreement the momentum difference could explain, not a
   correction.
+
+With --aggregate-window T the aggregate and its calm twin are read over
+[0, T] (at most their records) while the runs keep their common window: an
+estimate over unequal windows, for runs shorter than the aggregate's arrivals
+whose own peaks are all in their records (rheologies.json states both
+windows). Without it every record has the same window.
 
 Writes OUT/rheologies.csv (per bin and run), OUT/rheologies.json (the
 agreement numbers and energy budgets), OUT/rheologies.md (the tables) and
@@ -147,7 +154,8 @@ def write_tables(path, theta, rows, result, names):
         return "-" if x is None else f"{x:.3g}"
 
     with open(path, "w") as f:
-        f.write(f"window [0, {result['window_s']:.3f}] s\n\n")
+        f.write(f"window [0, {result['window_s']:.3f}] s (aggregate: [0, {result['aggregate_window_s']:.3f}] s, "
+                f"{result['windows_are']})\n\n")
         f.write("| theta [deg] | " + " | ".join(names) + " | DEM aggregate | aggregate background |\n")
         f.write("|---" * (len(names) + 3) + "|\n")
         for i, t in enumerate(theta):
@@ -210,6 +218,8 @@ def parse():
     ap.add_argument("--runs", nargs="+", required=True, metavar="NAME=DIR")
     ap.add_argument("--out", default="compare_rheologies")
     ap.add_argument("--window", type=float, help="end of the window [s], if shorter than every record")
+    ap.add_argument("--aggregate-window", type=float,
+                    help="read the aggregate and the calm run over [0, T] instead (unequal windows: an estimate)")
     ap.add_argument("--bin-width", type=float, default=10)
     ap.add_argument("--max-depth", type=float, default=7)
     return ap.parse_args()
@@ -219,15 +229,20 @@ def main():
     a = parse()
     runs = dict(r.split("=", 1) for r in a.runs)
     t_end = min([end_time(a.aggregate)] + [end_time(d) for d in runs.values()] + ([a.window] if a.window else []))
-    theta, dem = binned(peaks(a.aggregate, t_end, a.max_depth), a.bin_width)
+    t_agg = t_end
+    if a.aggregate_window:
+        t_agg = min([a.aggregate_window, end_time(a.aggregate)] + ([end_time(a.calm)] if a.calm else []))
+    theta, dem = binned(peaks(a.aggregate, t_agg, a.max_depth), a.bin_width)
     background = np.zeros_like(theta, dtype=float)
     if a.calm:
-        th, cb = binned(peaks(a.calm, t_end, a.max_depth), a.bin_width)
+        th, cb = binned(peaks(a.calm, t_agg, a.max_depth), a.bin_width)
         assert np.array_equal(th, theta), "the calm run has other theta bins"
         background = cb["vr_abs"]
     p_agg = aggregate_momentum(a.aggregate)
     os.makedirs(a.out, exist_ok=True)
-    result = {"window_s": t_end, "aggregate_background_vr_m_s": background.tolist(),
+    result = {"window_s": t_end, "aggregate_window_s": t_agg,
+              "windows_are": "equal" if t_agg == t_end else "unequal: an estimate (--aggregate-window)",
+              "aggregate_background_vr_m_s": background.tolist(),
               "aggregate_momentum_kg_m_s": p_agg, "runs": {}}
     rows = {"theta_deg": theta, "dem_peak_vr_m_s": dem["vr"], "dem_peak_ar_m_s2": dem["ar"],
             "dem_arrival_s": dem["arrival"], "dem_background_vr_m_s": background}
@@ -248,7 +263,7 @@ def main():
                like=os.path.join(a.aggregate, "surface_history.h5"))
     write_tables(os.path.join(a.out, "rheologies.md"), theta, rows, result, list(runs))
     best = min(result["runs"], key=lambda n: result["runs"][n]["rms_log10_peak_vr"])
-    print(f"window [0, {t_end:.3f}] s, aggregate background |v_r| per bin "
+    print(f"window [0, {t_end:.3f}] s (aggregate [0, {t_agg:.3f}] s), aggregate background |v_r| per bin "
           f"{background.min():.3g} to {background.max():.3g} m/s")
     for n, r in result["runs"].items():
         arr = r["rms_log10_arrival"]

@@ -416,8 +416,12 @@ def figure_list(run):
 
 
 APPROXIMATIONS = [
-    "Wave: small-strain continuum with the .prm's rheology (the nominal: Drucker-Prager elastoplasticity with constant Q = 10, chosen as the "
-    "rheology whose peak radial velocities agree best with the DEM aggregate's, doc/wave.md); the impact is the synthetic projectile of "
+    "Wave: small-strain continuum with the .prm's rheology (the nominal: rate-independent Drucker-Prager elastoplasticity about the "
+    "self-gravity prestress with constant Q = 5, the rheology whose peak radial velocities agree best with the material-matched DEM "
+    "aggregate's: RMS log10 0.42, a factor 2.6, over the bins above its background; only narrowly better than Q = 10, and worse than it "
+    "on the bins where the aggregate's signal is at least 10 times its background; doc/wave.md). It under-predicts the aggregate by "
+    "2.6-4 times within 30 deg of the impact and over-predicts by 1.4-4.5 times from 80 to 120 deg; the aggregate took twice the "
+    "continuum's momentum. The impact is the synthetic projectile of "
     "PHYSICS.md section 2 in contact with the surface. The elastoplastic far field is not mesh-converged: from 6 m to 4.25 m elements the "
     "peak radial velocities at 30-180 deg fall by about 30 % (doc/wave.md, refinement study of the elastoplastic nominal).",
     "wave -> dem: a bin's floor motion is the pointwise median of the radial velocity over its ring's receivers near the surface; "

@@ -14,6 +14,7 @@ add_library(cocoa_wave STATIC
   shape.cc
   snapshot_writer.cc
   source_load.cc
+  source_force_table.cc
   source_time_function.cc
   stage.cc
   tridiagonal_eigenvalue.cc

@@ -322,10 +322,20 @@ namespace cocoa::wave
       select(b, S + "Type", src.type, {"surface patch", "point force"},
              "surface patch: a traction over a circular patch around the impact "
              "point; point force: a force at 'Point' (verification).");
-      select(b, S + "Time function", src.time_function, {"hertz", "half-sine", "gaussian"},
+      select(b, S + "Time function", src.time_function, {"hertz", "half-sine", "gaussian", "table"},
              "hertz: the Hertzian contact pulse of the synthetic projectile on the "
              "body's material (shape and duration; scaled to the momentum); "
-             "half-sine or gaussian of the given duration.");
+             "half-sine or gaussian of the given duration; table: the total force "
+             "of 'Force table', as given (its integral is the momentum).");
+      b.text(S + "Force table", src.force_table_file, "-",
+             "Time function = table: a CSV file (relative to the parameter file) "
+             "of the total force on the patch along Direction, F(t) [N], e.g. an "
+             "aggregate's measured projectile contact force "
+             "(tools/aggregate_force_table.py). '#' lines are comments; the header "
+             "names the columns time_s [s] and force_N [N] (others are ignored); "
+             "at least two rows, times strictly increasing from t >= 0, forces "
+             "finite and >= 0. The force is linear between the rows and zero "
+             "outside the table.");
       b.number(S + "Duration", src.duration, closed(0), "s",
                "Length of the half-sine; for the Gaussian, 6 standard deviations.");
     }
@@ -409,7 +419,7 @@ namespace cocoa::wave
     {
       std::string f = p.get(entry);
       if (f.empty())
-        throw p.error(entry, "Mesh/Type = " + type + " needs " + what + ".");
+        throw p.error(entry, type + " needs " + what + ".");
       if (f[0] != '/' && !p.origin().file().empty())
         {
           const auto        base = p.origin().file();
@@ -430,11 +440,11 @@ namespace cocoa::wave
     {
       m.radius = body_radius;
       if (m.type == "gmsh file")
-        m.file = resolve_file(p, W + "Mesh/File", m.type, "a mesh file");
+        m.file = resolve_file(p, W + "Mesh/File", "Mesh/Type = " + m.type, "a mesh file");
       if (m.type == "shape model")
         {
-          m.shape_file =
-            resolve_file(p, W + "Mesh/Shape file", m.type, "a shape model (.obj or .stl)");
+          m.shape_file          = resolve_file(p, W + "Mesh/Shape file", "Mesh/Type = " + m.type,
+                                               "a shape model (.obj or .stl)");
           const std::string ext = m.shape_file.substr(m.shape_file.find_last_of('.') + 1);
           if (ext != "obj" && ext != "stl" && ext != "OBJ" && ext != "STL")
             throw p.error(W + "Mesh/Shape file", "a shape model must be .obj or .stl.");
@@ -570,8 +580,31 @@ namespace cocoa::wave
       if (src.model == "projectile contact" && s.scheme == "implicit")
         throw p.error(W + "Source/Model",
                       "the projectile contact is implemented for the explicit scheme only.");
-      if (src.time_function != "hertz" && !(src.duration > 0))
+      if ((src.time_function == "half-sine" || src.time_function == "gaussian") &&
+          !(src.duration > 0))
         throw p.error(W + "Source/Duration", "a pulse needs a positive duration.");
+    }
+
+    /// Time function = table: the table read and checked (its problems named
+    /// with the entry), its integral the momentum.
+    void
+    read_source_table(const Parameters &p, SourceSettings &src)
+    {
+      const std::string entry = W + "Source/Force table";
+      src.force_table_file    = resolve_file(p, entry, "Time function = table", "a force table");
+      try
+        {
+          src.force_table = read_force_table(src.force_table_file);
+        }
+      catch (const InputError &e)
+        {
+          throw p.error(entry, e.what());
+        }
+      if (src.momentum != 0)
+        throw p.error(W + "Source/Momentum",
+                      "with Time function = table the force is applied as tabulated "
+                      "(its integral is the momentum); leave Momentum at 0.");
+      src.momentum = force_table_impulse(src.force_table);
     }
 
     /// The System's projectile, the zeros that stand for it, the direction
@@ -580,6 +613,8 @@ namespace cocoa::wave
     resolve_source(const Parameters &p, SourceSettings &src, const MeshSettings &m,
                    const System &system)
     {
+      if (src.model == "prescribed traction" && src.time_function == "table")
+        read_source_table(p, src);
       if (src.momentum == 0)
         src.momentum = system.projectile.momentum;
       if (src.patch_radius == 0)

@@ -7,6 +7,7 @@
 #include "common/parameters.h"
 #include "common/system.h"
 #include "wave/prestress.h"
+#include "wave/source_force_table.h"
 
 #include <array>
 #include <string>
@@ -84,8 +85,12 @@ namespace cocoa::wave
     std::string model = "prescribed traction";
     /// "surface patch" (traction) or "point force".
     std::string type = "surface patch";
-    /// Time function: "hertz", "half-sine" or "gaussian".
+    /// Time function: "hertz", "half-sine", "gaussian" or "table".
     std::string time_function = "hertz";
+    /// The table's file (Time function = table), relative to the parameter
+    /// file; resolved to a path, and its nodes read, by parse_settings.
+    std::string force_table_file;
+    ForceTable  force_table;
     double      duration = 0.2;   ///< [s] half-sine length; Gaussian: 6 sigma
     double      momentum = 0;     ///< [kg m/s]; 0 = the System's delivered momentum
     double      patch_radius = 0; ///< [m]; 0 = the projectile radius

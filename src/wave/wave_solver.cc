@@ -546,9 +546,7 @@ namespace cocoa::wave
                                                        s.source.projectile_radius,
                                                        plane_modulus);
     else
-      time_function = make_source_time_function(
-        s.source.time_function, s.source.duration, s.source.projectile_mass,
-        s.source.projectile_speed, s.source.projectile_radius, plane_modulus);
+      time_function = make_source_time_function(s.source, plane_modulus);
   }
 
   void
@@ -1744,6 +1742,7 @@ namespace cocoa::wave
                                    : projectile      ? std::string("projectile contact")
                                                      : std::string("none"))
       .add("source_duration_s", t_source)
+      .add("source_force_table", s.source.force_table_file)
       .add("prescribed_momentum_kg_m_s", source_on && !projectile ? P : 0.0)
       .add("applied_impulse_kg_m_s", std::vector<double>(impulse.begin(), impulse.end()))
       .add("final_momentum_kg_m_s",

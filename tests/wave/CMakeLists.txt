@@ -18,6 +18,10 @@ cocoa_wave_test(mms test_mms.cc 1)
 cocoa_wave_test(energy test_energy.cc 1)
 cocoa_wave_test(lamb test_lamb.cc 2)
 cocoa_wave_test(impulse test_impulse.cc 2)
+# Issue 17 item 3: the Hertz traction as a force table reproduces the
+# analytic-source run to twice its interpolation error; the momentum is the
+# table's integral.
+cocoa_wave_test(source_table test_source_table.cc 1)
 
 # 5. Receivers from 1 and 2 MPI ranks agree to 1e-10 relative.
 cocoa_script_test(NAME wave.ranks NP 2
@@ -154,3 +158,33 @@ cocoa_error_test(NAME wave.input.plastic_implicit
 cocoa_error_test(NAME wave.input.contact_point_force
   REGEX "Entry 'Wave/Source/Model' = 'projectile contact'.*needs Wave/Source/Type = surface patch"
   COMMAND ${_w} --validate ${_nominal} --set "Wave/Source/Type=point force" --set "Wave/Source/Point=0, 0, 10")
+# The force table (Time function = table): each problem stops the check,
+# naming the entry, the file and the line. _t: the table in tests/wave/prm.
+set(_table --set "Wave/Source/Model=prescribed traction" --set "Wave/Source/Time function=table")
+function(cocoa_force_table_test _name _t _regex)
+  cocoa_error_test(NAME wave.input.force_table_${_name}
+    REGEX "Entry 'Wave/Source/${_regex}"
+    COMMAND ${_w} --validate ${_nominal} ${_table} --set "Wave/Source/Force table=${_p}/${_t}" ${ARGN})
+endfunction()
+cocoa_force_table_test(missing no_such.csv
+  "Force table' = '.*no_such.csv'.*the file '.*no_such.csv' does not exist")
+cocoa_error_test(NAME wave.input.force_table_unset
+  REGEX "Entry 'Wave/Source/Force table' = ''.*Time function = table needs a force table"
+  COMMAND ${_w} --validate ${_nominal} ${_table})
+cocoa_force_table_test(one_row force_table_one_row.csv
+  "Force table'.*force_table_one_row.csv' has fewer than two rows \\(1 in 3 lines\\)")
+cocoa_force_table_test(repeated_time force_table_repeated_time.csv
+  "Force table'.*line 4 of the force table '.*force_table_repeated_time.csv': the time 0.100* s does not exceed the previous one")
+cocoa_force_table_test(nan force_table_nan.csv
+  "Force table'.*line 3 of the force table '.*force_table_nan.csv': force_N 'nan' is not a finite number")
+cocoa_force_table_test(negative force_table_negative.csv
+  "Force table'.*line 4 of the force table '.*force_table_negative.csv': the force -5.0* N is negative; a contact pushes")
+cocoa_force_table_test(column force_table_wrong_column.csv
+  "Force table'.*line 1 of the force table '.*force_table_wrong_column.csv'\\) has no column 'force_N'")
+cocoa_force_table_test(momentum force_table_good.csv
+  "Momentum' = '5e6'.*the force is applied as tabulated.*leave Momentum at 0"
+  --set "Wave/Source/Momentum=5e6")
+add_test(NAME wave.input.force_table_valid
+  COMMAND ${_w} --validate ${_nominal} ${_table} --set "Wave/Source/Force table=${_p}/force_table_good.csv")
+set_tests_properties(wave.input.force_table_valid PROPERTIES LABELS "quick;wave;input"
+  PASS_REGULAR_EXPRESSION "valid parameters for cocoa-wave" ENVIRONMENT "${COCOA_TEST_ENV}")

@@ -18,24 +18,10 @@ TEST(Impulse, MomentumDeliveredExactly)
 {
   for (const char *tf : {"hertz", "half-sine", "gaussian"})
     {
-      WaveSettings s = verification_settings();
-      s.mesh.type    = "gmsh ball";
-      s.mesh.radius = s.body_radius = 84;
-      s.mesh.element_size           = 30;
-      s.mesh.impact_refinements     = 1;
-      s.mesh.impact_refinement_radius = 25;
-      s.material.density            = 1945.45;
-      s.material.p_speed            = 100;
-      s.material.s_speed            = 60;
-      s.degree                      = 2;
-      s.impact_direction            = {{std::cos(-20 * M_PI / 180), 0, std::sin(-20 * M_PI / 180)}};
-      s.source.time_function        = tf;
-      s.source.duration             = 0.2;
-      s.source.momentum             = 3.63e6;
-      s.source.patch_radius         = 1.4045;
-      s.source.projectile_mass      = 118461.5;
-      s.source.projectile_speed     = 23.571;
-      s.source.projectile_radius    = 1.4045;
+      WaveSettings s         = small_ball_settings();
+      s.source.time_function = tf;
+      s.source.duration      = 0.2;
+      s.source.momentum      = 3.63e6;
       s.end_time                    = 0.3;
       WaveSolver solver(s, MPI_COMM_WORLD, "impulse_mesh", false);
       solver.setup();

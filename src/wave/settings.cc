@@ -580,6 +580,12 @@ namespace cocoa::wave
       if (src.model == "projectile contact" && s.scheme == "implicit")
         throw p.error(W + "Source/Model",
                       "the projectile contact is implemented for the explicit scheme only.");
+      if (src.time_function == "table" && src.model != "prescribed traction")
+        throw p.error(
+          W + "Source/Time function",
+          "a force table drives the prescribed traction only; with Model = " + src.model +
+            " the force follows from the contact. Set Wave/Source/Model = "
+            "prescribed traction to apply the table.");
       if ((src.time_function == "half-sine" || src.time_function == "gaussian") &&
           !(src.duration > 0))
         throw p.error(W + "Source/Duration", "a pulse needs a positive duration.");

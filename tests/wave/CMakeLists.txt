@@ -184,6 +184,10 @@ cocoa_force_table_test(column force_table_wrong_column.csv
 cocoa_force_table_test(momentum force_table_good.csv
   "Momentum' = '5e6'.*the force is applied as tabulated.*leave Momentum at 0"
   --set "Wave/Source/Momentum=5e6")
+cocoa_error_test(NAME wave.input.force_table_contact
+  REGEX "Entry 'Wave/Source/Time function' = 'table'.*drives the prescribed traction only; with Model = projectile contact"
+  COMMAND ${_w} --validate ${_nominal} --set "Wave/Source/Time function=table"
+          --set "Wave/Source/Force table=${_p}/force_table_good.csv")
 add_test(NAME wave.input.force_table_valid
   COMMAND ${_w} --validate ${_nominal} ${_table} --set "Wave/Source/Force table=${_p}/force_table_good.csv")
 set_tests_properties(wave.input.force_table_valid PROPERTIES LABELS "quick;wave;input"

@@ -6,8 +6,11 @@
 // point yielding (strains of 1e-3) and with none (strains of 1e-9); and
 // elastoplastic with constant Q; each inelastic case also with the state
 // stored in single precision; the elastic case again at the end.
-//   mpirun -np N build/bin/cocoa-bench-wave [element size m] [out.csv] [degrees]
-// One line per degree and rheology is appended to the CSV.
+//   mpirun -np N build/bin/cocoa-bench-wave [element size m] [out.csv] [degree] [cases]
+// with cases a comma-separated list of elastic, q, q-single, p-yield,
+// p-yield-single, p-none, p-none-single, pq, pq-single (default: all, and the
+// elastic case again at the end). One line per degree and rheology is
+// appended to the CSV.
 #include "wave/elastic_operator.h"
 #include "wave/mesh.h"
 #include "wave/prestress.h"
@@ -21,8 +24,11 @@
 
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <fstream>
 #include <iostream>
+#include <sstream>
+#include <stdexcept>
 
 using namespace dealii;
 using namespace cocoa::wave;
@@ -39,6 +45,14 @@ main(int argc, char **argv)
   std::vector<unsigned> degrees = {2, 3, 4};
   if (argc > 3)
     degrees = {unsigned(std::atoi(argv[3]))};
+  // The cases to run, comma separated (default all, see below).
+  std::vector<std::string> keys;
+  if (argc > 4)
+    {
+      std::istringstream in(argv[4]);
+      for (std::string key; std::getline(in, key, ',');)
+        keys.push_back(key);
+    }
   for (unsigned k : degrees)
     {
       WaveSettings s;
@@ -66,6 +80,7 @@ main(int argc, char **argv)
       p_model.prestress = pq_model.prestress = pre.stress;
       struct Case
       {
+        const char *    key; ///< for the case list on the command line
         const char *    name;
         InelasticModel *model;
         double          amplitude;
@@ -76,16 +91,30 @@ main(int argc, char **argv)
       InelasticModel elastic;
       // The elastic case again at the end shows how much the machine's
       // speed drifted during the series.
-      const std::vector<Case> cases = {{"elastic", &elastic, 1e-3},
-                                       {"constant Q", &q_model, 1e-3},
-                                       {"constant Q, single-precision state", &q_single, 1e-3},
-                                       {"elastoplastic, all yielding", &p_model, 1e-3},
-                                       {"elastoplastic, all yielding, single", &p_single, 1e-3},
-                                       {"elastoplastic, none yielding", &p_model, 1e-12},
-                                       {"elastoplastic, none yielding, single", &p_single, 1e-12},
-                                       {"elastoplastic + constant Q", &pq_model, 1e-3},
-                                       {"elastoplastic + constant Q, single", &pq_single, 1e-3},
-                                       {"elastic (again)", &elastic, 1e-3}};
+      const std::vector<Case> all = {
+        {"elastic", "elastic", &elastic, 1e-3},
+        {"q", "constant Q", &q_model, 1e-3},
+        {"q-single", "constant Q, single-precision state", &q_single, 1e-3},
+        {"p-yield", "elastoplastic, all yielding", &p_model, 1e-3},
+        {"p-yield-single", "elastoplastic, all yielding, single", &p_single, 1e-3},
+        {"p-none", "elastoplastic, none yielding", &p_model, 1e-12},
+        {"p-none-single", "elastoplastic, none yielding, single", &p_single, 1e-12},
+        {"pq", "elastoplastic + constant Q", &pq_model, 1e-3},
+        {"pq-single", "elastoplastic + constant Q, single", &pq_single, 1e-3},
+        {"elastic", "elastic (again)", &elastic, 1e-3}};
+      std::vector<Case> cases;
+      if (keys.empty())
+        cases = all;
+      else
+        for (const std::string &key : keys)
+          {
+            // the first case of that key (the elastic one: its first entry)
+            const auto it = std::find_if(all.begin(), all.end(),
+                                         [&](const Case &c) { return key == c.key; });
+            if (it == all.end())
+              throw std::invalid_argument("cocoa-bench-wave: unknown case '" + key + "'");
+            cases.push_back(*it);
+          }
       const double n = dof.n_dofs();
       double       elastic_rate = 0;
       for (const Case &c : cases)

@@ -26,6 +26,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdint>
 
 namespace cocoa::wave
 {
@@ -291,6 +292,7 @@ namespace cocoa::wave
             shear = *model.shear;
           }
         const std::size_t n = std::size_t(this->matrix_free.n_cell_batches()) * nq * W;
+        n_points            = n / W;
         ee.resize(6 * n, S());
         zk.resize(n_mech * n, S());
         zm.resize(5 * n_mech * n, S());
@@ -484,6 +486,41 @@ namespace cocoa::wave
       }
       static constexpr unsigned dev_entry[5] = {0, 1, 3, 4, 5};
 
+      /// Ask the cache for the @p n values of @p a from entry @p k on (every
+      /// cache line they touch), to be read and written soon. Only a hint:
+      /// no value computed changes. (An asm statement: GCC 12 dropped every
+      /// __builtin_prefetch of this file, 0 prefetch instructions in the
+      /// binary.)
+      static void
+      prefetch(const AlignedVector<S> &a, std::size_t k, std::size_t n)
+      {
+#if defined(__x86_64__) || defined(__i386__)
+        const char *p   = reinterpret_cast<const char *>(a.data() + k);
+        const char *end = reinterpret_cast<const char *>(a.data() + k + n);
+        for (p -= reinterpret_cast<std::uintptr_t>(p) % 64; p < end; p += 64)
+          asm volatile("prefetcht0 (%0)" : : "r"(p));
+#else
+        (void)a, (void)k, (void)n;
+#endif
+      }
+      /// Prefetch the state of quadrature point @p at (cell batch times nq
+      /// plus point; the arrays are in that order, so a point a few ahead of
+      /// the current one may lie in the next cell batch).
+      void
+      prefetch_state(std::size_t at) const
+      {
+        if (at >= n_points)
+          return;
+        prefetch(ee, 6 * at * W, 6 * W);
+        if (plastic)
+          prefetch(ep, 6 * at * W, 6 * W);
+        if (n_mech)
+          {
+            prefetch(zk, at * n_mech * W, n_mech * W);
+            prefetch(zm, 5 * at * n_mech * W, 5 * n_mech * W);
+          }
+      }
+
       void
       tabulate_prestress(const InelasticModel &model)
       {
@@ -676,6 +713,7 @@ namespace cocoa::wave
             for (unsigned q = 0; q < nq; ++q)
               {
                 const std::size_t at = std::size_t(cell) * nq + q;
+                prefetch_state(at + prefetch_ahead);
                 const VA          kU = lam[q] + (2.0 / 3.0) * shm[q], mU = shm[q];
                 const VA          JxW = phi.JxW(q);
                 Tensor2           e   = phi.get_symmetric_gradient(q);
@@ -770,6 +808,11 @@ namespace cocoa::wave
 
       const bool           plastic;
       const unsigned       n_mech;
+      std::size_t          n_points = 0; ///< cell batches times nq
+      /// How many points ahead the state is prefetched (measured: 4 makes
+      /// the constant-Q step about 8 % faster, doc/wave.md "Performance").
+      static constexpr unsigned prefetch_ahead = 4;
+
       bool                 iso = true;
       DruckerPrager        law;
       RelaxationMechanisms bulk, shear;

@@ -4,6 +4,8 @@
 #include "common/output_directory.h"
 #include "dem/checkpoint_grains.h"
 
+#include <iostream>
+
 namespace cocoa::dem
 {
   namespace
@@ -86,6 +88,11 @@ namespace cocoa::dem
     s.surface = h5.number_attribute("surface");
     if (h5.has_attribute("removal_peak_energy_floor_frame"))
       s.removal_peak_energy = h5.number_attribute("removal_peak_energy_floor_frame");
+    else if (h5.has_attribute("removal_peak_energy"))
+      std::cerr << "cocoa-dem: warning: the checkpoint '" << path
+                << "' holds the launch removal's peak energy in the box's frame (a "
+                   "cocoa of before 2026-12-22); the floor-frame peak restarts from this "
+                   "point, so the box can only end later than it would have.\n";
     if (h5.has_attribute("removed"))
       s.removed = static_cast<std::size_t>(h5.number_attribute("removed"));
     const Array       xr = h5.read("xr", 2);

@@ -22,8 +22,9 @@ namespace cocoa::dem
     /// Largest |h'| over all times [m/s].
     virtual double
     peak_speed() const = 0;
-    /// The time after which the floor no longer moves [s] (infinite if it
-    /// never stops).
+    /// The time after which the floor no longer accelerates [s]: it rests,
+    /// or keeps its last velocity where a table is held (infinite if its
+    /// motion never ends).
     virtual double
     end_time() const
     {

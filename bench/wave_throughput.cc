@@ -27,6 +27,7 @@
 #include <algorithm>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -158,6 +159,9 @@ main(int argc, char **argv)
           const double step_rate = reps * n / t_step.wall_time();
           if (c.model == &elastic && elastic_rate == 0)
             elastic_rate = step_rate;
+          // The cost relative to the elastic step: NaN until an elastic case has run.
+          const double cost =
+            elastic_rate > 0 ? elastic_rate / step_rate : std::numeric_limits<double>::quiet_NaN();
           const double yielded = Utilities::MPI::sum(double(op->tally().yielded), comm) /
                                  Utilities::MPI::sum(double(op->n_quadrature_points()), comm);
           const double mf_bytes  = Utilities::MPI::sum(double(op->memory_consumption()), comm);
@@ -174,8 +178,8 @@ main(int argc, char **argv)
                 std::cout << ": K u " << apply_rate / 1e6 << " M dof/s ("
                           << apply_rate / ranks / 1e6 << " per core)";
               std::cout << ", full step " << step_rate / 1e6 << " M dof/s ("
-                        << step_rate / ranks / 1e6 << " per core, cost "
-                        << elastic_rate / step_rate << " x elastic; yielded fraction "
+                        << step_rate / ranks / 1e6 << " per core, cost " << cost
+                        << " x elastic; yielded fraction "
                         << yielded << "), " << (mf_bytes + vec_bytes) / n
                         << " bytes/dof (operator + state + 4 vectors), peak RSS " << rss / n
                         << " bytes/dof" << std::endl;
@@ -185,10 +189,11 @@ main(int argc, char **argv)
                 out << "degree,rheology,ranks,simd_width,n_dofs,n_cells,operator_dofs_per_s,"
                        "operator_dofs_per_s_per_core,step_dofs_per_s,step_dofs_per_s_per_core,"
                        "cost_vs_elastic,yielded_fraction,bytes_per_dof,peak_rss_bytes_per_dof\n";
-              out << k << "," << c.name << "," << ranks << "," << op->simd_width() << "," << n
+              // the name quoted: some hold commas
+              out << k << ",\"" << c.name << "\"," << ranks << "," << op->simd_width() << "," << n
                   << "," << tria.n_global_active_cells() << "," << apply_rate << ","
                   << apply_rate / ranks << "," << step_rate << "," << step_rate / ranks << ","
-                  << elastic_rate / step_rate << "," << yielded << ","
+                  << cost << "," << yielded << ","
                   << (mf_bytes + vec_bytes) / n << "," << rss / n << "\n";
             }
         }

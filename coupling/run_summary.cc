@@ -270,9 +270,10 @@ namespace cocoa::coupling
       {
         const double r = err.first / j["uncertainty"][los]["std"].get<double>();
         std::snprintf(buf, sizeof buf,
-                      "  (the line-of-sight sampling error is %.2g times the seeds' spread: "
-                      "about %.2g times as many macro-particles, Coupling/Ejecta/Number of "
-                      "macro-particles, would bring it below)\n",
+                      "  (the line-of-sight sampling error is %.2g times the seeds' propagated "
+                      "spread: about %.2g times as many macro-particles, Coupling/Ejecta/Number "
+                      "of macro-particles, would bring it below that spread, which may be "
+                      "too small: see below)\n",
                       r, r * r);
         os << buf;
       }
@@ -280,7 +281,9 @@ namespace cocoa::coupling
       os << "  (spread over the DEM's packing seeds: the sample standard deviation of the "
             "members; the optical depths and the brightening propagated from each member's "
             "lofted mass, the later stages run once on the ensemble: summary.json, "
-            "'uncertainty')\n";
+            "'uncertainty'; an approximation: on the nominal the line-of-sight optical "
+            "depth's propagated spread was 7 times smaller than that of the members' own "
+            "pipelines, the brightening's 2.5 times larger, doc/dem.md)\n";
     return os.str();
   }
 } // namespace cocoa::coupling

@@ -508,7 +508,10 @@ def write_html(run, figs, out_dir):
         out.append(f"<p>\u00b1: the spread over {int(u['n_seeds_per_bin'])} DEM boxes per bin with different packing seeds "
                    "(sample standard deviation of the members; the value is the ensemble's, each member weighted 1/N). "
                    "Lofted mass and fractions: each member's own; optical depths and brightening: propagated from each member's "
-                   "lofted mass (the dispersion and photometry ran once, on the ensemble; summary.json, 'uncertainty').</p>")
+                   "lofted mass (the dispersion and photometry ran once, on the ensemble; summary.json, 'uncertainty'). "
+                   "An approximation: on the nominal the line-of-sight optical depth's propagated spread was 7 times smaller "
+                   "than that of the members' own pipelines, the brightening's 2.5 times larger (doc/dem.md, the nominal with "
+                   "three seeds per bin).</p>")
     if times is not None:
         out.append("<h3>Wall time of the stages (last run of each)</h3><table><tr><th>stage</th><th>wall time [s]</th></tr>")
         out += [f"<tr><td>{e(str(n))}</td><td>{t:.1f}</td></tr>" for n, t in zip(times["stage"], times["wall_time_s"])]
